@@ -1,0 +1,92 @@
+cmake_minimum_required(VERSION 3.25)
+project(belay VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Solver-agnostic optimal-control framework with run-time plugins")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+option(BELAY_BUILD_TESTS "Build the test suite" ON)
+option(BELAY_BUILD_BENCHMARKS "Build the benchmark programs" ON)
+option(BELAY_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+# Warnings for belay's own targets (not imposed on consumers).
+add_library(belay_warnings INTERFACE)
+target_compile_options(belay_warnings INTERFACE -Wall -Wextra -Wpedantic
+  $<$<BOOL:${BELAY_WARNINGS_AS_ERRORS}>:-Werror>)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+# belay_add_library(<name> <dir>): a module library with public headers in <dir>/include.
+function(belay_add_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(belay_${name} ${ARG_SOURCES})
+  add_library(belay::${name} ALIAS belay_${name})
+  set_target_properties(belay_${name} PROPERTIES EXPORT_NAME ${name} OUTPUT_NAME belay_${name}
+                        VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+  target_include_directories(belay_${name} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(belay_${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE belay_warnings ${ARG_PRIVATE_DEPS})
+  install(TARGETS belay_${name} EXPORT belayTargets
+          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endfunction()
+
+if(BELAY_BUILD_TESTS)
+  enable_testing()
+  find_package(Catch2 2 REQUIRED)
+  include(Catch)
+  add_library(belay_catch_main STATIC tests/catch_main.cpp)
+  target_link_libraries(belay_catch_main PUBLIC Catch2::Catch2)
+endif()
+
+# belay_add_test(<name> SOURCES ... LIBS ...): one Catch2 executable, its cases discovered by CTest.
+function(belay_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  if(NOT BELAY_BUILD_TESTS)
+    return()
+  endif()
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE belay_catch_main belay_warnings ${ARG_LIBS})
+  catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES TIMEOUT 600)
+endfunction()
+
+# Modules in layering order (docs/architecture.md): a lower one never links a higher one.
+foreach(dir core/sym models/rbd core/plugin core/config)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
+if(BELAY_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/apps/belay/CMakeLists.txt)
+  add_subdirectory(apps/belay)
+endif()
+if(BELAY_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
+
+# ---- package export: find_package(belay) and pkg-config ----
+install(EXPORT belayTargets NAMESPACE belay:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/belay)
+configure_package_config_file(cmake/belayConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/belayConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/belay)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/belayConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/belayConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/belayConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/belay)
+configure_file(cmake/belay.pc.in ${CMAKE_CURRENT_BINARY_DIR}/belay.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/belay.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

@@ -1,0 +1,147 @@
+// belay::sym::Function — a named, compiled map from input matrices to output matrices.
+//
+// A Function is built once from symbolic inputs and outputs and is then
+// immutable: the expression DAG is compiled to a flat instruction list over a
+// work vector whose registers are reused as soon as a value is dead.
+// Evaluation runs that list on plain double buffers; it never allocates and
+// never touches Expr, and several threads may evaluate one Function at once,
+// each with its own Workspace (the Function is the model, the Workspace the
+// data).
+//
+// Buffers. Input i is read as the nnz_in(i) nonzeros of sparsity_in(i) (inputs
+// are dense, so that is column-major storage); output i is written as the
+// nnz_out(i) nonzeros of sparsity_out(i) in CCS order (see sparsity.hpp).
+// A null input pointer reads as zeros; a null output pointer is skipped.
+//
+// Derivatives are new Functions with the same inputs (plus multipliers for
+// the Lagrangian), so they can be differentiated again. Their sparse
+// outputs have exactly the structural pattern: an entry is present iff the
+// output entry depends on the input entry through the expression graph.
+#pragma once
+
+#include <cstddef>
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "belay/sym/expr.hpp"
+#include "belay/sym/sparsity.hpp"
+
+namespace belay::sym {
+
+// A matrix of expressions with an explicit pattern: nonzeros in CCS order.
+struct SparseExpr {
+  Sparsity sparsity;
+  std::vector<Expr> nonzeros;
+
+  SparseExpr() = default;
+  SparseExpr(Sparsity sp, std::vector<Expr> nz);  // sizes must agree
+  // Dense pattern from any dense Eigen matrix of expressions.
+  template <typename Derived>
+  SparseExpr(const Eigen::MatrixBase<Derived>& m)  // NOLINT(google-explicit-constructor)
+      : SparseExpr(MatrixX(m)) {}
+  SparseExpr(const MatrixX& m);  // NOLINT(google-explicit-constructor)
+  SparseExpr(const Expr& scalar);  // NOLINT(google-explicit-constructor)
+
+  int rows() const { return sparsity.rows(); }
+  int cols() const { return sparsity.cols(); }
+  int nnz() const { return sparsity.nnz(); }
+  // Dense copy with structural zeros as the constant 0.
+  MatrixX dense() const;
+};
+
+// A named input or output of a Function.
+struct Port {
+  std::string name;
+  SparseExpr value;
+};
+
+class Function {
+ public:
+  // Per-evaluation scratch memory; one per thread.
+  struct Workspace {
+    std::vector<double> work;
+  };
+
+  // An empty Function (no inputs, no outputs).
+  Function();
+  // Inputs must be dense matrices of distinct symbols; every symbol the
+  // outputs depend on must be an input. Violations throw
+  // std::invalid_argument naming the Function, the port and the symbol.
+  Function(std::string name, std::vector<Port> inputs, std::vector<Port> outputs);
+
+  const std::string& name() const;
+  int n_in() const;
+  int n_out() const;
+  const std::string& name_in(int i) const;
+  const std::string& name_out(int i) const;
+  // Index of a port by name; throws std::out_of_range listing the known names.
+  int index_in(std::string_view name) const;
+  int index_out(std::string_view name) const;
+  const Sparsity& sparsity_in(int i) const;
+  const Sparsity& sparsity_out(int i) const;
+  int nnz_in(int i) const { return sparsity_in(i).nnz(); }
+  int nnz_out(int i) const { return sparsity_out(i).nnz(); }
+
+  // Structural dependency of output out's nonzeros (rows) on input in's
+  // nonzeros (columns), computed from the graph without evaluating anything.
+  Sparsity jac_sparsity(int out, int in) const;
+
+  // ---- evaluation ----
+  // Doubles of scratch memory one evaluation needs.
+  std::size_t n_work() const;
+  Workspace workspace() const;
+  // Unchecked fast path: in has n_in() pointers, out n_out(), work n_work() doubles.
+  void eval(const double* const* in, double* const* out, double* work) const noexcept;
+  // Checked: every span must have exactly nnz_in(i) / nnz_out(i) entries
+  // (or be empty for "zeros"/"skip"); throws std::invalid_argument naming the
+  // Function and the port. Does not allocate if ws is already sized.
+  void eval(std::span<const std::span<const double>> in, std::span<const std::span<double>> out,
+            Workspace& ws) const;
+  // Convenience for tests and tools (allocates): dense-or-sparse nonzeros per port.
+  std::vector<std::vector<double>> operator()(const std::vector<std::vector<double>>& in) const;
+
+  // ---- derivatives (each a new Function with this Function's inputs) ----
+  // d out / d in: sparse, numel(out) x numel(in), structural pattern.
+  Function jacobian(int out, int in) const;
+  Function jacobian(std::string_view out, std::string_view in) const;
+  // Gradient of a scalar output: dense column of numel(in).
+  Function gradient(int out, int in) const;
+  // Hessian of a scalar output with respect to one input: lower triangle.
+  Function hessian(int out, int in) const;
+  // Hessian of sigma * f + lambda^T g with respect to the concatenation of the
+  // inputs in wrt (in that order), lower triangle, as output "hess_lag".
+  // f (objective) and g (constraints) are output indices; either may be -1
+  // (absent). Inputs: this Function's inputs, then "sigma" (scalar, if f >= 0)
+  // and "lambda" (numel(g), if g >= 0).
+  Function lagrangian_hessian(const std::vector<int>& wrt, int objective, int constraints) const;
+
+  // ---- introspection ----
+  std::size_t n_instructions() const;
+  std::size_t n_nodes() const;  // operations (not loads, constants, stores)
+  // Readable listing: ports, sizes, instruction count and the instructions.
+  std::string dump(bool instructions = true) const;
+  const SparseExpr& expr_in(int i) const;
+  const SparseExpr& expr_out(int i) const;
+  // Symbolic call: substitutes args for the inputs (args[i] has the shape of input i).
+  std::vector<SparseExpr> call(const std::vector<SparseExpr>& args) const;
+
+  struct Impl;
+
+ private:
+  std::shared_ptr<const Impl> impl_;
+};
+
+// ---- free functions on expressions ----
+// Jacobian of f (numel(f) entries, column-major) with respect to the symbols x:
+// sparse numel(f) x numel(x). Throws if an entry of x is not a distinct symbol.
+SparseExpr jacobian(const SparseExpr& f, const SparseExpr& x);
+// Gradient of a scalar with respect to symbols x (dense column).
+VectorX gradient(const Expr& f, const SparseExpr& x);
+// Replaces the symbols in from (a matrix of distinct symbols) by the matching entries of to.
+std::vector<Expr> substitute(const std::vector<Expr>& ex, const std::vector<Expr>& from,
+                             const std::vector<Expr>& to);
+
+}  // namespace belay::sym
