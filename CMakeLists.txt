@@ -14,6 +14,11 @@ include(CMakePackageConfigHelpers)
 option(BELAY_BUILD_TESTS "Build the test suite" ON)
 option(BELAY_BUILD_BENCHMARKS "Build the benchmark programs" ON)
 option(BELAY_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+# Shared by default: plugins and applications must share one instance of each
+# core library (core/sym's expression table, the plugin registry).
+option(BUILD_SHARED_LIBS "Build belay's libraries as shared libraries" ON)
+set(CMAKE_BUILD_RPATH_USE_ORIGIN ON)
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -37,7 +42,7 @@ function(belay_add_library name)
   target_include_directories(belay_${name} PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-  target_link_libraries(belay_${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE belay_warnings ${ARG_PRIVATE_DEPS})
+  target_link_libraries(belay_${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE $<BUILD_INTERFACE:belay_warnings> ${ARG_PRIVATE_DEPS})
   install(TARGETS belay_${name} EXPORT belayTargets
           LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
@@ -65,7 +70,7 @@ function(belay_add_test name)
 endfunction()
 
 # Modules in layering order (docs/architecture.md): a lower one never links a higher one.
-foreach(dir core/sym models/rbd core/plugin core/config)
+foreach(dir core/sym models/rbd core/config core/plugin)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
