@@ -48,6 +48,7 @@ function(belay_add_library name)
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
           RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  set_property(GLOBAL APPEND PROPERTY BELAY_LIBRARIES belay_${name})
 endfunction()
 
 if(BELAY_BUILD_TESTS)
@@ -70,7 +71,7 @@ function(belay_add_test name)
 endfunction()
 
 # Modules in layering order (docs/architecture.md): a lower one never links a higher one.
-foreach(dir core/sym models/rbd core/config core/plugin)
+foreach(dir core/sym models/rbd core/config core/plugin core/nlp plugins/ipopt)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
@@ -93,5 +94,9 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/belayConfigVersion.
   COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/belayConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/belayConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/belay)
+get_property(belay_libs GLOBAL PROPERTY BELAY_LIBRARIES)
+list(REVERSE belay_libs)  # higher layers first, as the linker wants them
+list(TRANSFORM belay_libs PREPEND "-l" OUTPUT_VARIABLE belay_pc_libs)
+list(JOIN belay_pc_libs " " BELAY_PC_LIBS)
 configure_file(cmake/belay.pc.in ${CMAKE_CURRENT_BINARY_DIR}/belay.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/belay.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

@@ -155,9 +155,12 @@ inline Expr operator>(const Expr& a, const Expr& b) { return make(Op::Lt, b, a);
 inline Expr operator>=(const Expr& a, const Expr& b) { return make(Op::Le, b, a); }
 inline Expr operator==(const Expr& a, const Expr& b) { return make(Op::Eq, a, b); }
 inline Expr operator!=(const Expr& a, const Expr& b) { return make(Op::Ne, a, b); }
-inline Expr operator!(const Expr& a) { return make(Op::Not, a); }
-inline Expr operator&&(const Expr& a, const Expr& b) { return make(Op::And, a, b); }
-inline Expr operator||(const Expr& a, const Expr& b) { return make(Op::Or, a, b); }
+// Logic on 0/1 expressions. Deliberately functions, not overloads of && || !:
+// those would lose short-circuiting and make Eigen's own `bool || (a == b)`
+// tests ambiguous.
+inline Expr logic_and(const Expr& a, const Expr& b) { return make(Op::And, a, b); }
+inline Expr logic_or(const Expr& a, const Expr& b) { return make(Op::Or, a, b); }
+inline Expr logic_not(const Expr& a) { return make(Op::Not, a); }
 
 // Math functions, found by argument-dependent lookup from templated code
 // (`using std::sin; sin(x)` works for double and Expr alike).

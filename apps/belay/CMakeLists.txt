@@ -1,0 +1,13 @@
+# The belay command line.
+find_package(CLI11 REQUIRED)
+configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/belay_version.hpp @ONLY)
+add_executable(belay main.cpp)
+target_include_directories(belay PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
+target_link_libraries(belay PRIVATE belay::sym CLI11::CLI11 belay_warnings)
+install(TARGETS belay RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(BELAY_BUILD_TESTS)
+  add_test(NAME app:version COMMAND belay --version)
+  set_tests_properties(app:version PROPERTIES PASS_REGULAR_EXPRESSION "belay ${PROJECT_VERSION}")
+  add_test(NAME app:unknown-subcommand COMMAND belay no-such-command)
+  set_tests_properties(app:unknown-subcommand PROPERTIES WILL_FAIL TRUE)
+endif()

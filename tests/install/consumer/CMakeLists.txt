@@ -1,0 +1,6 @@
+cmake_minimum_required(VERSION 3.25)
+project(belay_consumer LANGUAGES CXX)
+find_package(belay REQUIRED)
+add_executable(consumer main.cpp)
+target_compile_features(consumer PRIVATE cxx_std_20)
+target_link_libraries(consumer PRIVATE belay::sym)
