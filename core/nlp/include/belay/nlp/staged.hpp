@@ -1,0 +1,109 @@
+// belay::nlp::StagedProblem — an NLP assembled from small compiled stage functions.
+//
+// A transcription never builds one giant expression. It declares a few
+// *blocks* — one symbolic stage function each (a continuity constraint, a
+// node cost, a contact constraint), written over a short local vector z of
+// decision variables and a vector p of numeric parameters — and then
+// *instances* of them: which global variables form z at this node, which
+// parameter values p holds there, and the bounds of its rows. Every block is
+// compiled once, with its exact gradient, Jacobian and Lagrangian Hessian;
+// evaluating the NLP gathers z per instance, runs the small programs and
+// scatters the results. Sparsity is assembled from the stage patterns, with
+// Hessian entries shared by several instances summed into one nonzero.
+//
+// Evaluation does not allocate; buffers are sized by finalize().
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "belay/nlp/problem.hpp"
+#include "belay/sym/function.hpp"
+
+namespace belay::nlp {
+
+class StagedProblem : public Problem {
+ public:
+  explicit StagedProblem(int n_var);
+
+  // ---- variables ----
+  void set_bounds(int index, double lower, double upper);
+  void set_guess(int index, double value);
+  void add_variable_block(Block block);
+
+  // ---- stage functions ----
+  // z: symbols of the local variables; p: symbols of the parameters (may be
+  // empty); cost: a scalar (or a null/0x0 SparseExpr for none); g: constraint
+  // rows (or empty). Returns the block's id. family names the term family in
+  // breakdowns and constraint blocks (e.g. "continuity", "torque_limits").
+  int add_block(std::string family, const sym::VectorX& z, const sym::VectorX& p, const sym::Expr* cost,
+                const sym::VectorX& g);
+  // One use of a block: vars[i] is the global index of z[i]; params fill p;
+  // g_lb/g_ub bound the block's rows (sizes must match). Returns the first
+  // constraint row of this instance (-1 if the block has no rows).
+  int add_instance(int block, std::vector<int> vars, std::vector<double> params = {},
+                   std::vector<double> g_lb = {}, std::vector<double> g_ub = {});
+  // Compiles derivatives and assembles the patterns; call once, after the last instance.
+  void finalize();
+
+  // Rows per constraint family and number of cost instances per family, in order of first use.
+  struct Family {
+    std::string name;
+    int rows = 0;
+    int cost_instances = 0;
+  };
+  std::vector<Family> families() const;
+  int n_blocks() const { return static_cast<int>(blocks_.size()); }
+  int n_instances() const { return static_cast<int>(instances_.size()); }
+
+  // ---- nlp::Problem ----
+  int n_var() const override { return n_var_; }
+  int n_con() const override { return n_con_; }
+  void bounds(std::span<double> x_lb, std::span<double> x_ub, std::span<double> g_lb,
+              std::span<double> g_ub) const override;
+  void initial_guess(std::span<double> x0) const override;
+  const Pattern& jacobian_pattern() const override { return jac_; }
+  const Pattern& hessian_pattern() const override { return hess_; }
+  bool eval_f(std::span<const double> x, double& f) override;
+  bool eval_grad_f(std::span<const double> x, std::span<double> grad) override;
+  bool eval_g(std::span<const double> x, std::span<double> g) override;
+  bool eval_jac_g(std::span<const double> x, std::span<double> values) override;
+  bool eval_hessian(std::span<const double> x, double sigma, std::span<const double> lambda,
+                    std::span<double> values) override;
+  std::vector<Block> variable_blocks() const override { return var_blocks_; }
+  std::vector<Block> constraint_blocks() const override;
+
+ private:
+  struct Stage {
+    std::string family;
+    int nz = 0, np = 0, ng = 0;
+    bool has_cost = false;
+    sym::Function cost, grad, g, jac, hess;  // compiled by finalize()
+    sym::SparseExpr z, p, cost_expr, g_expr;
+    std::vector<int> jac_row, jac_col;    // local pattern of jac (rows of g, columns of z)
+    std::vector<int> hess_row, hess_col;  // local lower-triangle pattern over z
+  };
+  struct Instance {
+    int block;
+    std::vector<int> vars;
+    std::vector<double> params;
+    int row0 = -1;
+    std::vector<int> jac_nz;   // global value index of each local Jacobian nonzero
+    std::vector<int> hess_nz;  // global value index of each local Hessian nonzero
+  };
+  void gather(const Instance& in, std::span<const double> x);
+  void check_finalized(const char* what) const;
+
+  int n_var_;
+  int n_con_ = 0;
+  bool finalized_ = false;
+  std::vector<double> x_lb_, x_ub_, x0_, g_lb_, g_ub_;
+  std::vector<Block> var_blocks_;
+  std::vector<Stage> blocks_;
+  std::vector<Instance> instances_;
+  Pattern jac_, hess_;
+  // scratch, sized by finalize()
+  std::vector<double> z_, out_, work_;
+};
+
+}  // namespace belay::nlp

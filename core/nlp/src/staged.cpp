@@ -1,0 +1,279 @@
+#include "belay/nlp/staged.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <unordered_map>
+
+namespace belay::nlp {
+
+namespace {
+bool all_finite(std::span<const double> v) {
+  for (double d : v)
+    if (!std::isfinite(d)) return false;
+  return true;
+}
+std::uint64_t key(int r, int c) { return (static_cast<std::uint64_t>(r) << 32) | static_cast<std::uint32_t>(c); }
+}  // namespace
+
+StagedProblem::StagedProblem(int n_var)
+    : n_var_(n_var),
+      x_lb_(n_var, -std::numeric_limits<double>::infinity()),
+      x_ub_(n_var, std::numeric_limits<double>::infinity()),
+      x0_(n_var, 0.0) {
+  if (n_var < 0) throw std::invalid_argument("nlp::StagedProblem: negative number of variables");
+}
+
+void StagedProblem::set_bounds(int i, double lower, double upper) {
+  if (i < 0 || i >= n_var_) throw std::out_of_range("nlp::StagedProblem::set_bounds: variable index out of range");
+  x_lb_[i] = lower;
+  x_ub_[i] = upper;
+}
+void StagedProblem::set_guess(int i, double value) {
+  if (i < 0 || i >= n_var_) throw std::out_of_range("nlp::StagedProblem::set_guess: variable index out of range");
+  x0_[i] = value;
+}
+void StagedProblem::add_variable_block(Block block) { var_blocks_.push_back(std::move(block)); }
+
+int StagedProblem::add_block(std::string family, const sym::VectorX& z, const sym::VectorX& p, const sym::Expr* cost,
+                             const sym::VectorX& g) {
+  if (finalized_) throw std::logic_error("nlp::StagedProblem: add_block after finalize");
+  Stage s;
+  s.family = std::move(family);
+  s.nz = static_cast<int>(z.size());
+  s.np = static_cast<int>(p.size());
+  s.ng = static_cast<int>(g.size());
+  s.has_cost = cost != nullptr;
+  s.z = sym::SparseExpr(z);
+  s.p = sym::SparseExpr(p);
+  if (cost) s.cost_expr = sym::SparseExpr(*cost);
+  s.g_expr = sym::SparseExpr(g);
+  if (!s.has_cost && s.ng == 0) throw std::invalid_argument("nlp::StagedProblem: block '" + s.family + "' has neither cost nor rows");
+  blocks_.push_back(std::move(s));
+  return static_cast<int>(blocks_.size()) - 1;
+}
+
+int StagedProblem::add_instance(int block, std::vector<int> vars, std::vector<double> params, std::vector<double> g_lb,
+                                std::vector<double> g_ub) {
+  if (finalized_) throw std::logic_error("nlp::StagedProblem: add_instance after finalize");
+  if (block < 0 || block >= n_blocks()) throw std::out_of_range("nlp::StagedProblem::add_instance: no such block");
+  const Stage& s = blocks_[block];
+  const std::string where = "nlp::StagedProblem: instance of '" + s.family + "': ";
+  if (static_cast<int>(vars.size()) != s.nz)
+    throw std::invalid_argument(where + std::to_string(vars.size()) + " variables for " + std::to_string(s.nz));
+  if (static_cast<int>(params.size()) != s.np)
+    throw std::invalid_argument(where + std::to_string(params.size()) + " parameters for " + std::to_string(s.np));
+  if (static_cast<int>(g_lb.size()) != s.ng || static_cast<int>(g_ub.size()) != s.ng)
+    throw std::invalid_argument(where + "bounds for " + std::to_string(g_lb.size()) + "/" + std::to_string(g_ub.size()) +
+                                " rows, the block has " + std::to_string(s.ng));
+  for (int v : vars)
+    if (v < 0 || v >= n_var_) throw std::out_of_range(where + "variable index " + std::to_string(v) + " out of range");
+  for (int r = 0; r < s.ng; ++r)
+    if (g_lb[r] > g_ub[r])
+      throw std::invalid_argument(where + "row " + std::to_string(r) + " has lower bound > upper bound");
+  Instance in;
+  in.block = block;
+  in.vars = std::move(vars);
+  in.params = std::move(params);
+  if (s.ng > 0) {
+    in.row0 = n_con_;
+    n_con_ += s.ng;
+    g_lb_.insert(g_lb_.end(), g_lb.begin(), g_lb.end());
+    g_ub_.insert(g_ub_.end(), g_ub.begin(), g_ub.end());
+  }
+  instances_.push_back(std::move(in));
+  return instances_.back().row0;
+}
+
+void StagedProblem::finalize() {
+  if (finalized_) throw std::logic_error("nlp::StagedProblem: finalize called twice");
+  std::size_t max_out = 1, max_work = 0;
+  int max_z = 0;
+  for (Stage& s : blocks_) {
+    std::vector<sym::Port> in{{"z", s.z}, {"p", s.p}};
+    std::vector<sym::Port> out;
+    int cost_out = -1, g_out = -1;
+    if (s.has_cost) {
+      s.cost = sym::Function(s.family + "_cost", in, {{"cost", s.cost_expr}});
+      s.grad = s.cost.gradient(0, 0);
+      cost_out = static_cast<int>(out.size());
+      out.push_back({"cost", s.cost_expr});
+    }
+    if (s.ng > 0) {
+      s.g = sym::Function(s.family + "_g", in, {{"g", s.g_expr}});
+      s.jac = s.g.jacobian(0, 0);
+      s.jac_row = s.jac.sparsity_out(0).row_of_nz();
+      s.jac_col = s.jac.sparsity_out(0).col_of_nz();
+      g_out = static_cast<int>(out.size());
+      out.push_back({"g", s.g_expr});
+    }
+    sym::Function both(s.family, in, out);
+    s.hess = both.lagrangian_hessian({0}, cost_out, g_out);
+    s.hess_row = s.hess.sparsity_out(0).row_of_nz();
+    s.hess_col = s.hess.sparsity_out(0).col_of_nz();
+    for (const sym::Function* f : {&s.cost, &s.grad, &s.g, &s.jac, &s.hess}) {
+      if (f->n_out() == 0) continue;
+      max_out = std::max<std::size_t>(max_out, f->nnz_out(0));
+      max_work = std::max(max_work, f->n_work());
+    }
+    max_z = std::max(max_z, s.nz);
+  }
+  // Global patterns; an entry reached by several instances is one nonzero, summed.
+  std::unordered_map<std::uint64_t, int> jac_index, hess_index;
+  jac_ = Pattern{n_con_, n_var_, {}, {}};
+  hess_ = Pattern{n_var_, n_var_, {}, {}};
+  for (Instance& in : instances_) {
+    const Stage& s = blocks_[in.block];
+    for (std::size_t k = 0; k < s.jac_row.size(); ++k) {
+      const int r = in.row0 + s.jac_row[k], c = in.vars[s.jac_col[k]];
+      auto [it, fresh] = jac_index.emplace(key(r, c), jac_.nnz());
+      if (fresh) {
+        jac_.row.push_back(r);
+        jac_.col.push_back(c);
+      }
+      in.jac_nz.push_back(it->second);
+    }
+    for (std::size_t k = 0; k < s.hess_row.size(); ++k) {
+      int r = in.vars[s.hess_row[k]], c = in.vars[s.hess_col[k]];
+      if (r < c) std::swap(r, c);
+      auto [it, fresh] = hess_index.emplace(key(r, c), hess_.nnz());
+      if (fresh) {
+        hess_.row.push_back(r);
+        hess_.col.push_back(c);
+      }
+      in.hess_nz.push_back(it->second);
+    }
+  }
+  z_.assign(max_z, 0.0);
+  out_.assign(max_out, 0.0);
+  work_.assign(std::max<std::size_t>(max_work, 1), 0.0);
+  finalized_ = true;
+}
+
+void StagedProblem::check_finalized(const char* what) const {
+  if (!finalized_) throw std::logic_error(std::string("nlp::StagedProblem::") + what + " before finalize()");
+}
+
+std::vector<StagedProblem::Family> StagedProblem::families() const {
+  std::vector<Family> fams;
+  auto find = [&](const std::string& name) -> Family& {
+    for (auto& f : fams)
+      if (f.name == name) return f;
+    fams.push_back(Family{name, 0, 0});
+    return fams.back();
+  };
+  for (const Instance& in : instances_) {
+    const Stage& s = blocks_[in.block];
+    Family& f = find(s.family);
+    f.rows += s.ng;
+    f.cost_instances += s.has_cost ? 1 : 0;
+  }
+  return fams;
+}
+
+std::vector<Block> StagedProblem::constraint_blocks() const {
+  std::vector<Block> out;
+  for (const Instance& in : instances_) {
+    const Stage& s = blocks_[in.block];
+    if (s.ng == 0) continue;
+    if (!out.empty() && out.back().name == s.family && out.back().offset + out.back().size == in.row0)
+      out.back().size += s.ng;
+    else
+      out.push_back(Block{s.family, in.row0, s.ng});
+  }
+  return out;
+}
+
+void StagedProblem::bounds(std::span<double> x_lb, std::span<double> x_ub, std::span<double> g_lb,
+                           std::span<double> g_ub) const {
+  std::copy(x_lb_.begin(), x_lb_.end(), x_lb.begin());
+  std::copy(x_ub_.begin(), x_ub_.end(), x_ub.begin());
+  std::copy(g_lb_.begin(), g_lb_.end(), g_lb.begin());
+  std::copy(g_ub_.begin(), g_ub_.end(), g_ub.begin());
+}
+
+void StagedProblem::initial_guess(std::span<double> x0) const { std::copy(x0_.begin(), x0_.end(), x0.begin()); }
+
+void StagedProblem::gather(const Instance& in, std::span<const double> x) {
+  for (std::size_t i = 0; i < in.vars.size(); ++i) z_[i] = x[in.vars[i]];
+}
+
+bool StagedProblem::eval_f(std::span<const double> x, double& f) {
+  check_finalized("eval_f");
+  f = 0;
+  for (const Instance& in : instances_) {
+    const Stage& s = blocks_[in.block];
+    if (!s.has_cost) continue;
+    gather(in, x);
+    const double* args[2] = {z_.data(), in.params.data()};
+    double* res[1] = {out_.data()};
+    s.cost.eval(args, res, work_.data());
+    f += out_[0];
+  }
+  return std::isfinite(f);
+}
+
+bool StagedProblem::eval_grad_f(std::span<const double> x, std::span<double> grad) {
+  check_finalized("eval_grad_f");
+  std::fill(grad.begin(), grad.end(), 0.0);
+  for (const Instance& in : instances_) {
+    const Stage& s = blocks_[in.block];
+    if (!s.has_cost) continue;
+    gather(in, x);
+    const double* args[2] = {z_.data(), in.params.data()};
+    double* res[1] = {out_.data()};
+    s.grad.eval(args, res, work_.data());
+    for (int i = 0; i < s.nz; ++i) grad[in.vars[i]] += out_[i];
+  }
+  return all_finite(grad);
+}
+
+bool StagedProblem::eval_g(std::span<const double> x, std::span<double> g) {
+  check_finalized("eval_g");
+  for (const Instance& in : instances_) {
+    const Stage& s = blocks_[in.block];
+    if (s.ng == 0) continue;
+    gather(in, x);
+    const double* args[2] = {z_.data(), in.params.data()};
+    double* res[1] = {g.data() + in.row0};
+    s.g.eval(args, res, work_.data());
+  }
+  return all_finite(g);
+}
+
+bool StagedProblem::eval_jac_g(std::span<const double> x, std::span<double> values) {
+  check_finalized("eval_jac_g");
+  std::fill(values.begin(), values.end(), 0.0);
+  for (const Instance& in : instances_) {
+    const Stage& s = blocks_[in.block];
+    if (s.ng == 0) continue;
+    gather(in, x);
+    const double* args[2] = {z_.data(), in.params.data()};
+    double* res[1] = {out_.data()};
+    s.jac.eval(args, res, work_.data());
+    for (std::size_t k = 0; k < in.jac_nz.size(); ++k) values[in.jac_nz[k]] += out_[k];
+  }
+  return all_finite(values);
+}
+
+bool StagedProblem::eval_hessian(std::span<const double> x, double sigma, std::span<const double> lambda,
+                                 std::span<double> values) {
+  check_finalized("eval_hessian");
+  std::fill(values.begin(), values.end(), 0.0);
+  for (const Instance& in : instances_) {
+    const Stage& s = blocks_[in.block];
+    if (in.hess_nz.empty()) continue;
+    gather(in, x);
+    const double* args[4] = {z_.data(), in.params.data(), nullptr, nullptr};
+    int k = 2;
+    if (s.has_cost) args[k++] = &sigma;
+    if (s.ng > 0) args[k++] = lambda.data() + in.row0;
+    double* res[1] = {out_.data()};
+    s.hess.eval(args, res, work_.data());
+    for (std::size_t j = 0; j < in.hess_nz.size(); ++j) values[in.hess_nz[j]] += out_[j];
+  }
+  return all_finite(values);
+}
+
+}  // namespace belay::nlp

@@ -1,0 +1,40 @@
+// belay::ocp::Model — the plugin interface of a dynamic system.
+//
+// A model declares its states and controls (names, default bounds and
+// guesses) and gives its continuous dynamics x' = f(x, u) as an expression:
+// it is traced once with symbols, so integrators and transcriptions get exact
+// derivatives. A model may also expose named quantities of (x, u) — a frame
+// position, an energy, an inverse-dynamics residual — that terms use by name.
+//
+// A model is immutable once built (shareable between problems and threads);
+// any workspace it needs lives in the expressions it returns.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "belay/ocp/variables.hpp"
+#include "belay/sym/expr.hpp"
+
+namespace belay::ocp {
+
+class Model {
+ public:
+  static constexpr const char* plugin_interface = "belay::ocp::Model/1";
+  static constexpr const char* plugin_kind = "model";
+
+  virtual ~Model() = default;
+  virtual std::string name() const = 0;
+  virtual VariableSet states() const = 0;
+  virtual VariableSet controls() const = 0;
+  // x' = f(x, u); x and u have the sizes of states() and controls().
+  virtual sym::VectorX dynamics(const sym::VectorX& x, const sym::VectorX& u) const = 0;
+
+  // Named quantities of (x, u) for terms; e.g. "energy". Empty by default.
+  virtual std::vector<std::string> quantities() const { return {}; }
+  // Throws std::out_of_range listing quantities() for an unknown name.
+  virtual sym::VectorX quantity(std::string_view name, const sym::VectorX& x, const sym::VectorX& u) const;
+};
+
+}  // namespace belay::ocp

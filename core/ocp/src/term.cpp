@@ -1,0 +1,78 @@
+#include "belay/ocp/term.hpp"
+
+#include <stdexcept>
+
+#include "belay/ocp/model.hpp"
+
+namespace belay::ocp {
+
+std::vector<int> Placement::resolve(int n, const Schedule& schedule) const {
+  std::vector<int> nodes;
+  switch (where) {
+    case Where::all:
+      for (int k = 0; k <= n; ++k) nodes.push_back(k);
+      break;
+    case Where::initial: nodes.push_back(0); break;
+    case Where::final: nodes.push_back(n); break;
+    case Where::intervals:
+      for (int k = 0; k < n; ++k) nodes.push_back(k);
+      break;
+    case Where::range: {
+      const int a = first < 0 ? n + 1 + first : first, b = last < 0 ? n + 1 + last : last;
+      if (a < 0 || b > n || a > b)
+        throw std::invalid_argument("node range [" + std::to_string(first) + ", " + std::to_string(last) +
+                                    "] is outside the horizon's nodes 0.." + std::to_string(n));
+      for (int k = a; k <= b; ++k) nodes.push_back(k);
+      break;
+    }
+    case Where::action: {
+      bool known = false;
+      for (const auto& a : schedule.actions()) known |= a == action;
+      if (!known) {
+        std::string names;
+        for (const auto& a : schedule.actions()) names += (names.empty() ? "" : ", ") + a;
+        throw std::invalid_argument("unknown action '" + action + "'; the schedule has: " +
+                                    (names.empty() ? std::string("(no actions)") : names));
+      }
+      nodes = schedule.nodes_of(action, include_final, n);
+      break;
+    }
+  }
+  return nodes;
+}
+
+std::string Placement::str() const {
+  switch (where) {
+    case Where::all: return "all nodes";
+    case Where::initial: return "initial node";
+    case Where::final: return "final node";
+    case Where::intervals: return "interval nodes";
+    case Where::range: return "nodes " + std::to_string(first) + ".." + std::to_string(last);
+    case Where::action: return "action " + action;
+  }
+  return "?";
+}
+
+sym::Expr Stage::variable(std::string_view name) const {
+  if (name == "dt") return dt;
+  if (states)
+    if (int i = states->find(name); i >= 0) return x[i];
+  if (controls && u.size() > 0)
+    if (int i = controls->find(name); i >= 0) return u[i];
+  if (parameters)
+    if (int i = parameters->find(name); i >= 0) return p[i];
+  std::string known;
+  auto add = [&](const VariableSet* s) {
+    if (!s) return;
+    for (const auto& n : s->names()) known += (known.empty() ? "" : ", ") + n;
+  };
+  add(states);
+  if (u.size() > 0) add(controls);
+  add(parameters);
+  known += (known.empty() ? "" : ", ") + std::string("dt");
+  if (controls && u.size() == 0 && controls->find(name) >= 0)
+    throw std::out_of_range("control '" + std::string(name) + "' does not exist at the final node");
+  throw std::out_of_range("unknown variable '" + std::string(name) + "'; known: " + known);
+}
+
+}  // namespace belay::ocp
