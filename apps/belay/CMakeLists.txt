@@ -1,9 +1,10 @@
 # The belay command line.
 find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
 configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/belay_version.hpp @ONLY)
-add_executable(belay main.cpp)
+add_executable(belay main.cpp guarded.cpp solve_cmd.cpp check_cmd.cpp plugins_cmd.cpp)
 target_include_directories(belay PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(belay PRIVATE belay::sym CLI11::CLI11 belay_warnings)
+target_link_libraries(belay PRIVATE belay::run CLI11::CLI11 fmt::fmt belay_warnings)
 install(TARGETS belay RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 if(BELAY_BUILD_TESTS)
   add_test(NAME app:version COMMAND belay --version)

@@ -1,0 +1,43 @@
+#include <iostream>
+#include <memory>
+
+#include <fmt/format.h>
+
+#include "belay/run/result.hpp"
+#include "belay/run/setup.hpp"
+#include "commands.hpp"
+
+namespace belay::app {
+
+namespace {
+struct SolveArgs {
+  std::string file;
+  std::vector<std::string> sets;
+  std::string out = "out";
+};
+}  // namespace
+
+Command add_solve(CLI::App& app) {
+  auto* cmd = app.add_subcommand("solve", "Solve a problem and write result.json and CSV trajectories");
+  auto a = std::make_shared<SolveArgs>();
+  cmd->add_option("problem", a->file, "Problem config (YAML)")->required();
+  cmd->add_option("--set", a->sets, "Override a config value: key.path=value")->take_all();
+  cmd->add_option("-o,--output", a->out, "Output directory")->capture_default_str();
+  return [a] {
+    plugin::Registry registry;
+    run::Setup s = run::load_setup(a->file, a->sets, registry);
+    if (!s.solver) throw std::invalid_argument(a->file + ": the config has no 'solver' section");
+    auto disc = s.transcription->transcribe(*s.problem, s.integrator);
+    auto& nlp = disc->nlp();
+    std::cout << fmt::format("belay: {} variables, {} constraints\n", nlp.n_var(), nlp.n_con());
+    nlp::Result r = s.solver->solve(nlp);
+    run::write_result(a->out, s, *disc, r);
+    std::cout << fmt::format("belay: {} after {} iterations, objective {:.10g}, violation {:.3g}, {:.3f} s ({:.3f} s in evaluations)\n",
+                             r.stats.status, r.stats.iterations, r.stats.objective, r.stats.constraint_violation,
+                             r.stats.wall_time, r.stats.eval_time);
+    std::cout << fmt::format("belay: result written to {}/result.json{}\n", a->out, r.stats.success ? "" : " (marked failed)");
+    return r.stats.success ? 0 : 1;
+  };
+}
+
+}  // namespace belay::app

@@ -1,0 +1,26 @@
+// belay::run — writing a solve's result: one self-describing result.json (the
+// resolved config, plugins with versions, solver status and statistics, every
+// trajectory by name, the node times under "time", multipliers) plus one CSV
+// per trajectory, so that a plot, a comparison or a replay needs nothing else.
+#pragma once
+
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "belay/nlp/solver.hpp"
+#include "belay/ocp/transcription.hpp"
+#include "belay/run/setup.hpp"
+
+namespace belay::run {
+
+// NLP size and the breakdown of rows by term family.
+nlohmann::json nlp_summary(nlp::StagedProblem& nlp);
+
+nlohmann::json result_json(const Setup& setup, ocp::Discretization& disc, const nlp::Result& result);
+
+// Writes result.json, states.csv, controls.csv (and parameters in the JSON) into dir (created).
+void write_result(const std::filesystem::path& dir, const Setup& setup, ocp::Discretization& disc,
+                  const nlp::Result& result);
+
+}  // namespace belay::run

@@ -1,0 +1,61 @@
+// belay::run — from a problem config to the objects that solve it.
+//
+// A problem config (YAML) names a model, the horizon and schedule, terms, a
+// transcription with its integrator and an NLP solver, each a plugin with its
+// own options. load_setup() reads it (with base overlays and --set
+// overrides), validates every part before anything is built, creates the
+// plugins through the registry and assembles the ocp::Problem. Any mistake is
+// a config::ConfigError with file, line, key and what was expected.
+//
+//   model:         {plugin: cart_pole, options: {...}}
+//   horizon:       {intervals: 100, time: fixed, T: 2}        # or free (T, T_bounds) / per_interval (dt_bounds, dt_guess)
+//   schedule:      [{action: D, intervals: 10}, {actions: [D, F], intervals: 10, repeat: 4}]
+//   states:        {q1: {lower: -2, upper: 2, guess: 0}}      # overrides of the model's bounds and guesses
+//   controls:      {u: {lower: -20, upper: 20}}
+//   guess:         {states: {from: [...], to: [...]}, controls: {value: [...]}}
+//   terms:         [{plugin: initial_state, options: {...}}, ...]
+//   transcription: {plugin: multiple_shooting, options: {}}
+//   integrator:    {plugin: rk4, options: {substeps: 1}}
+//   solver:        {plugin: ipopt, options: {tol: 1.0e-8}}
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "belay/config/node.hpp"
+#include "belay/config/schema.hpp"
+#include "belay/nlp/solver.hpp"
+#include "belay/ocp/integrator.hpp"
+#include "belay/ocp/problem.hpp"
+#include "belay/ocp/transcription.hpp"
+#include "belay/plugin/registry.hpp"
+
+namespace belay::run {
+
+// A plugin in use: which one, from where.
+struct PluginUse {
+  std::string role;  // "model", "terms[2]", "transcription", ...
+  std::string kind, name, version, path;
+};
+
+struct Setup {
+  std::filesystem::path file;
+  config::Node config;  // the resolved document (bases merged, overrides applied)
+  std::shared_ptr<ocp::Problem> problem;
+  std::shared_ptr<ocp::Transcription> transcription;
+  std::shared_ptr<ocp::Integrator> integrator;  // may be null
+  std::shared_ptr<nlp::Solver> solver;          // null if the config has no solver section
+  std::vector<PluginUse> plugins;
+};
+
+// The schema of the top-level document (plugin options are validated by each plugin's own schema).
+config::Schema problem_schema();
+
+Setup load_setup(const std::filesystem::path& file, const std::vector<std::string>& overrides,
+                 plugin::Registry& registry);
+// The same from an already loaded document (e.g. for tests).
+Setup build_setup(config::Node document, plugin::Registry& registry);
+
+}  // namespace belay::run

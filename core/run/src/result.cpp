@@ -1,0 +1,122 @@
+#include "belay/run/result.hpp"
+
+#include <fstream>
+#include <iomanip>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "belay/config/json.hpp"
+
+namespace belay::run {
+
+namespace {
+using nlohmann::json;
+
+json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+json vec(std::span<const double> v) {
+  json a = json::array();
+  for (double d : v) a.push_back(finite_or_null(d));
+  return a;
+}
+
+void write_csv(const std::filesystem::path& file, const std::vector<double>& time, const std::vector<std::string>& names,
+               const Eigen::MatrixXd& m) {
+  std::ofstream os(file);
+  if (!os) throw std::runtime_error("cannot write " + file.string());
+  os << std::setprecision(17) << "time";
+  for (const auto& n : names) os << ',' << n;
+  os << '\n';
+  for (Eigen::Index k = 0; k < m.cols(); ++k) {
+    os << time[static_cast<std::size_t>(k)];
+    for (Eigen::Index i = 0; i < m.rows(); ++i) os << ',' << m(i, k);
+    os << '\n';
+  }
+  if (!os) throw std::runtime_error("error while writing " + file.string());
+}
+}  // namespace
+
+json nlp_summary(nlp::StagedProblem& nlp) {
+  json j;
+  j["variables"] = nlp.n_var();
+  j["constraints"] = nlp.n_con();
+  j["jacobian_nonzeros"] = nlp.jacobian_pattern().nnz();
+  j["hessian_nonzeros"] = nlp.hessian_pattern().nnz();
+  std::vector<double> lb(nlp.n_con()), ub(nlp.n_con()), xl(nlp.n_var()), xu(nlp.n_var());
+  nlp.bounds(xl, xu, lb, ub);
+  int eq = 0;
+  for (int i = 0; i < nlp.n_con(); ++i) eq += lb[i] == ub[i];
+  j["equalities"] = eq;
+  j["inequalities"] = nlp.n_con() - eq;
+  json fams = json::array();
+  for (const auto& f : nlp.families())
+    fams.push_back({{"family", f.name}, {"rows", f.rows}, {"cost_terms", f.cost_instances}});
+  j["families"] = fams;
+  return j;
+}
+
+json result_json(const Setup& setup, ocp::Discretization& disc, const nlp::Result& result) {
+  json j;
+  j["format"] = "belay-result/1";
+  j["config"] = config::to_json(setup.config);
+  j["config_file"] = setup.file.string();
+  json plugins = json::array();
+  for (const auto& p : setup.plugins)
+    plugins.push_back({{"role", p.role}, {"kind", p.kind}, {"name", p.name}, {"version", p.version}, {"path", p.path}});
+  j["plugins"] = plugins;
+
+  const nlp::Stats& st = result.stats;
+  j["status"] = st.status;
+  j["success"] = st.success;
+  j["acceptable"] = st.acceptable;
+  j["stats"] = {{"iterations", st.iterations},
+                {"objective", finite_or_null(st.objective)},
+                {"constraint_violation", finite_or_null(st.constraint_violation)},
+                {"dual_infeasibility", finite_or_null(st.dual_infeasibility)},
+                {"wall_time", st.wall_time},
+                {"eval_time", st.eval_time},
+                {"n_eval_f", st.n_eval_f},
+                {"n_eval_grad_f", st.n_eval_grad_f},
+                {"n_eval_g", st.n_eval_g},
+                {"n_eval_jac_g", st.n_eval_jac_g},
+                {"n_eval_hessian", st.n_eval_hessian}};
+  j["nlp"] = nlp_summary(disc.nlp());
+
+  const ocp::Trajectories t = disc.trajectories(result.solution.x);
+  j["time"] = t.time;
+  json states = json::object(), controls = json::object(), params = json::object();
+  for (std::size_t i = 0; i < t.state_names.size(); ++i) {
+    Eigen::VectorXd row = t.x.row(static_cast<Eigen::Index>(i));
+    states[t.state_names[i]] = vec(std::span<const double>(row.data(), static_cast<std::size_t>(row.size())));
+  }
+  for (std::size_t i = 0; i < t.control_names.size(); ++i) {
+    Eigen::VectorXd row = t.u.row(static_cast<Eigen::Index>(i));
+    controls[t.control_names[i]] = vec(std::span<const double>(row.data(), static_cast<std::size_t>(row.size())));
+  }
+  for (std::size_t i = 0; i < t.parameter_names.size(); ++i)
+    params[t.parameter_names[i]] = finite_or_null(t.p[static_cast<Eigen::Index>(i)]);
+  j["states"] = states;
+  j["controls"] = controls;
+  j["parameters"] = params;
+  j["multipliers"] = {{"constraints", vec(result.solution.lam_g)}, {"bounds", vec(result.solution.lam_x)}};
+  j["decision_vector"] = vec(result.solution.x);
+  return j;
+}
+
+void write_result(const std::filesystem::path& dir, const Setup& setup, ocp::Discretization& disc,
+                  const nlp::Result& result) {
+  std::filesystem::create_directories(dir);
+  const json j = result_json(setup, disc, result);
+  {
+    std::ofstream os(dir / "result.json");
+    if (!os) throw std::runtime_error("cannot write " + (dir / "result.json").string());
+    os << j.dump(1) << '\n';
+  }
+  const ocp::Trajectories t = disc.trajectories(result.solution.x);
+  write_csv(dir / "states.csv", t.time, t.state_names, t.x);
+  std::vector<double> tu(t.time.begin(), t.time.end() - (t.time.empty() ? 0 : 1));
+  write_csv(dir / "controls.csv", tu, t.control_names, t.u);
+}
+
+}  // namespace belay::run
