@@ -120,3 +120,20 @@ TEST_CASE("StagedProblem: a NaN in an evaluation is reported, not hidden") {
   CHECK(prob.eval_f(std::vector<double>{1.0}, f));
   CHECK_FALSE(prob.eval_f(std::vector<double>{-1.0}, f));
 }
+
+TEST_CASE("StagedProblem: a variable used twice in one instance gets its full second derivative") {
+  // With z = [x0, x0], f = z0 z1 = x0^2: the local off-diagonal entry lands on the
+  // global diagonal and must count twice.
+  nlp::StagedProblem p(1);
+  const sym::VectorX z = sym::symbols("z", 2);
+  const sym::Expr cost = z[0] * z[1];
+  p.add_instance(p.add_block("dup", z, sym::VectorX(0), &cost, sym::VectorX(0)), {0, 0});
+  p.finalize();
+  REQUIRE(p.hessian_pattern().nnz() == 1);
+  std::vector<double> h(1);
+  REQUIRE(p.eval_hessian(std::vector<double>{0.4}, 1.0, {}, h));
+  CHECK(h[0] == 2.0);
+  std::vector<double> g(1);
+  REQUIRE(p.eval_grad_f(std::vector<double>{0.4}, g));
+  CHECK(g[0] == Approx(0.8));
+}

@@ -136,6 +136,7 @@ void StagedProblem::finalize() {
     }
     for (std::size_t k = 0; k < s.hess_row.size(); ++k) {
       int r = in.vars[s.hess_row[k]], c = in.vars[s.hess_col[k]];
+      if (r == c && s.hess_row[k] != s.hess_col[k]) in.hess_twice.push_back(static_cast<int>(k));
       if (r < c) std::swap(r, c);
       auto [it, fresh] = hess_index.emplace(key(r, c), hess_.nnz());
       if (fresh) {
@@ -272,6 +273,7 @@ bool StagedProblem::eval_hessian(std::span<const double> x, double sigma, std::s
     double* res[1] = {out_.data()};
     s.hess.eval(args, res, work_.data());
     for (std::size_t j = 0; j < in.hess_nz.size(); ++j) values[in.hess_nz[j]] += out_[j];
+    for (int j : in.hess_twice) values[in.hess_nz[j]] += out_[j];
   }
   return all_finite(values);
 }

@@ -41,7 +41,9 @@ Schema problem_schema() {
               Option::integer("repeat").default_value(1).min(1).doc("How many times the phase repeats")};
   Schema state_guess{Option::real_vector("from").doc("State at the first node"),
                      Option::real_vector("to").doc("State at the last node (linear in between)")};
-  Schema control_guess{Option::real_vector("value").doc("Controls on every interval")};
+  Schema control_guess{Option::real_vector("value").doc("Controls on every interval"),
+                       Option::real_vector("from").doc("Controls on the first interval"),
+                       Option::real_vector("to").doc("Controls at the last node: interval k takes the line's value at node k")};
   Schema guess{Option::map("states", state_guess), Option::map("controls", control_guess)};
   return Schema{Option::map("model", plugin_schema()).required().doc("The model plugin"),
                 Option::map("horizon", horizon).required(),
@@ -145,7 +147,7 @@ Setup build_setup(config::Node document, plugin::Registry& registry) {
   p.set_horizon(hz);
 
   // Schedule.
-  if (top.has("schedule")) {
+  if (top.has("schedule") && !top.get<std::vector<Options>>("schedule").empty()) {
     ocp::Schedule sched;
     for (const Options& span : top.get<std::vector<Options>>("schedule")) {
       const bool one = span.has("action"), many = span.has("actions");
@@ -190,11 +192,24 @@ Setup build_setup(config::Node document, plugin::Registry& registry) {
     }
     if (g.has("controls")) {
       const Options gc = g.get<Options>("controls");
-      if (gc.has("value")) {
-        auto v = gc.get<std::vector<double>>("value");
+      auto sized = [&](const char* key) {
+        auto v = gc.get<std::vector<double>>(key);
         if (static_cast<int>(v.size()) != nu)
-          throw gc.error("value", "has " + std::to_string(v.size()) + " entries, the model has " + std::to_string(nu) + " controls");
-        guess.u.assign(n, v);
+          throw gc.error(key, "has " + std::to_string(v.size()) + " entries, the model has " + std::to_string(nu) + " controls");
+        return v;
+      };
+      if (gc.has("value") && (gc.has("from") || gc.has("to")))
+        throw gc.error("value", "give either 'value' or 'from'/'to'");
+      if (gc.has("value")) {
+        guess.u.assign(n, sized("value"));
+      } else if (gc.has("from")) {
+        const auto from = sized("from"), to = gc.has("to") ? sized("to") : from;
+        for (int k = 0; k < n; ++k) {
+          std::vector<double> row(nu);
+          const double t = static_cast<double>(k) / n;  // the line over the nodes, taken at node k
+          for (int i = 0; i < nu; ++i) row[i] = from[i] + t * (to[i] - from[i]);
+          guess.u.push_back(row);
+        }
       }
     }
     p.set_guess(guess);

@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <unordered_map>
 
-#include "compiler.hpp"
+#include "function_impl.hpp"
 #include "derivative.hpp"
 #include "graph.hpp"
 
@@ -33,26 +33,6 @@ MatrixX SparseExpr::dense() const {
   for (int k = 0; k < nnz(); ++k) m(sparsity.row()[k], cols_of[k]) = nonzeros[k];
   return m;
 }
-
-// ---- Impl ----
-struct Function::Impl {
-  std::string name;
-  std::vector<std::string> in_names, out_names;
-  std::vector<SparseExpr> in, out;
-  detail::Program prog;
-
-  std::string where() const { return "sym::Function '" + name + "'"; }
-  std::vector<Node*> in_nodes(int i) const {
-    std::vector<Node*> v;
-    for (const Expr& e : in[i].nonzeros) v.push_back(e.node());
-    return v;
-  }
-  std::vector<Node*> out_nodes(int i) const {
-    std::vector<Node*> v;
-    for (const Expr& e : out[i].nonzeros) v.push_back(e.node());
-    return v;
-  }
-};
 
 namespace {
 
@@ -226,7 +206,11 @@ std::size_t Function::n_work() const { return impl_->prog.n_work; }
 Function::Workspace Function::workspace() const { return Workspace{std::vector<double>(n_work(), 0.0)}; }
 
 void Function::eval(const double* const* in, double* const* out, double* work) const noexcept {
-  detail::run(impl_->prog, in, out, work);
+  if (impl_->native) {
+    impl_->native(in, out, work);
+  } else {
+    detail::run(impl_->prog, in, out, work);
+  }
 }
 
 void Function::eval(std::span<const std::span<const double>> in, std::span<const std::span<double>> out,
@@ -260,7 +244,7 @@ void Function::eval(std::span<const std::span<const double>> in, std::span<const
     op[i] = out[i].empty() ? nullptr : out[i].data();
   }
   if (ws.work.size() < n_work()) ws.work.resize(n_work());
-  detail::run(impl_->prog, ip, op, ws.work.data());
+  eval(ip, op, ws.work.data());
 }
 
 std::vector<std::vector<double>> Function::operator()(const std::vector<std::vector<double>>& in) const {

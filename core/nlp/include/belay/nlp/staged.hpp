@@ -90,6 +90,9 @@ class StagedProblem : public Problem {
     int row0 = -1;
     std::vector<int> jac_nz;   // global value index of each local Jacobian nonzero
     std::vector<int> hess_nz;  // global value index of each local Hessian nonzero
+    // Local off-diagonal entries whose two variables are one global variable:
+    // they land on the global diagonal and count twice (H_ij and H_ji).
+    std::vector<int> hess_twice;
   };
   void gather(const Instance& in, std::span<const double> x);
   void check_finalized(const char* what) const;

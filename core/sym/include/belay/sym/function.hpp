@@ -118,6 +118,27 @@ class Function {
   // and "lambda" (numel(g), if g >= 0).
   Function lagrangian_hessian(const std::vector<int>& wrt, int objective, int constraints) const;
 
+  // ---- native code ----
+  // C source of this Function's program, defining
+  //   void <symbol>(const double* const* in, double* const* out, double* work)
+  // with the calling convention of eval() (work is unused).
+  std::string generate_c(const std::string& symbol) const;
+  struct JitOptions {
+    std::string compiler = "cc";
+    std::string flags = "-O1";
+    // Where compiled objects are kept, keyed by a hash of source, compiler and
+    // flags. Empty: $BELAY_JIT_CACHE, else $XDG_CACHE_HOME/belay/jit, else ~/.cache/belay/jit.
+    std::string cache_dir;
+  };
+  // A copy of this Function that evaluates through native code: generate_c()
+  // compiled by the system C compiler into a shared object and loaded with
+  // dlopen (reused from the cache when present). Same results as the
+  // interpreter to the last bit (no contraction into FMA). Throws
+  // std::runtime_error with the compiler's output if compilation fails.
+  Function jit(const JitOptions& options) const;
+  Function jit() const { return jit(JitOptions{}); }
+  bool is_native() const;
+
   // ---- introspection ----
   std::size_t n_instructions() const;
   std::size_t n_nodes() const;  // operations (not loads, constants, stores)
