@@ -39,8 +39,8 @@ struct Stats {
   double objective = 0;
   double constraint_violation = 0;  // max over constraints and bounds, unscaled, at the returned x
   double dual_infeasibility = 0;    // max norm, unscaled, as the backend computes it
-  double wall_time = 0;        // s, the whole solve
-  double eval_time = 0;        // s, inside Problem::eval_* (belay's own evaluations)
+  double wall_time = 0;             // s, the whole solve
+  double eval_time = 0;             // s, inside Problem::eval_* (belay's own evaluations)
   int n_eval_f = 0, n_eval_grad_f = 0, n_eval_g = 0, n_eval_jac_g = 0, n_eval_hessian = 0;
 };
 
@@ -50,7 +50,8 @@ struct Result {
 };
 
 // Called once per iteration with a line of the backend's log; return false to stop.
-using IterationCallback = std::function<bool(int iteration, double objective, double inf_pr, double inf_du)>;
+using IterationCallback =
+    std::function<bool(int iteration, double objective, double inf_pr, double inf_du)>;
 
 class Solver {
  public:

@@ -1,0 +1,469 @@
+#include "belay/plugin/registry.hpp"
+
+#include <algorithm>
+#include <boost/dll/library_info.hpp>
+#include <boost/dll/runtime_symbol_info.hpp>
+#include <boost/dll/shared_library.hpp>
+#include <cstdlib>
+#include <deque>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <tuple>
+#include <utility>
+
+#include "belay/config/error.hpp"
+#include "belay/config/json.hpp"
+
+#ifndef BELAY_PLUGIN_BUILD_DIR
+#define BELAY_PLUGIN_BUILD_DIR ""
+#endif
+#ifndef BELAY_PLUGIN_BUILD_ROOT
+#define BELAY_PLUGIN_BUILD_ROOT ""
+#endif
+#ifndef BELAY_PLUGIN_INSTALL_DIR
+#define BELAY_PLUGIN_INSTALL_DIR ""
+#endif
+#ifndef BELAY_PLUGIN_INSTALL_LIBDIR
+#define BELAY_PLUGIN_INSTALL_LIBDIR "lib"
+#endif
+
+namespace fs = std::filesystem;
+
+namespace belay::plugin {
+
+int api_version() {
+  return BELAY_PLUGIN_API_VERSION;
+}
+
+PluginError::~PluginError() = default;
+
+namespace {
+
+constexpr const char* kEnvVar = "BELAY_PLUGIN_PATH";
+
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j)
+      cur[j] =
+          std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0u : 1u)});
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+std::string suggest(std::string_view word, const std::vector<std::string>& candidates) {
+  std::string best;
+  std::size_t best_d = std::numeric_limits<std::size_t>::max();
+  for (const auto& c : candidates) {
+    const std::size_t d = edit_distance(word, c);
+    if (d < best_d) {
+      best_d = d;
+      best = c;
+    }
+  }
+  const std::size_t limit = std::max<std::size_t>(1, std::min(word.size(), best.size()) / 3);
+  return best_d <= limit ? best : std::string();
+}
+
+/// Boost.DLL wraps dlerror()'s text: "...load() failed (dlerror system message: TEXT): reason".
+std::string loader_message(const std::exception& e) {
+  std::string s = e.what();
+  const std::string marker = "dlerror system message: ";
+  const auto start = s.find(marker);
+  if (start == std::string::npos) return s;
+  std::string inner = s.substr(start + marker.size());
+  const auto end = inner.rfind(')');
+  if (end != std::string::npos) inner.erase(end);
+  return inner;
+}
+
+fs::path normal(const fs::path& p) {
+  std::error_code ec;
+  fs::path c = fs::weakly_canonical(p, ec);
+  return ec ? p.lexically_normal() : c;
+}
+
+bool is_plugin_file_name(const fs::path& p) {
+  const std::string name = p.filename().string();
+  return name.size() > 6 && name.rfind("lib", 0) == 0 && name.substr(name.size() - 3) == ".so";
+}
+
+struct Loaded {
+  std::shared_ptr<boost::dll::shared_library> library;
+  const Record* record = nullptr;
+  PluginInfo info;
+};
+
+/// Keeps the library loaded as long as the object: members are destroyed in reverse order, so the
+/// object (whose destructor and deleter live in the library) goes first.
+struct Holder {
+  std::shared_ptr<boost::dll::shared_library> library;
+  std::shared_ptr<void> object;
+};
+
+}  // namespace
+
+struct Registry::Impl {
+  SearchOptions options;
+  std::vector<fs::path> dirs;
+  std::vector<std::string> dir_origins;
+  std::deque<Loaded> plugins;  // a deque: references stay valid as plugins are added
+  std::vector<Problem> problems;
+  std::set<fs::path> seen;  // canonical paths of libraries already looked at
+
+  void build_search_path() {
+    dirs.clear();
+    dir_origins.clear();
+    auto add = [&](const fs::path& d, const std::string& origin) {
+      if (d.empty()) return;
+      const fs::path n = normal(d);
+      if (std::find(dirs.begin(), dirs.end(), n) != dirs.end()) return;
+      dirs.push_back(n);
+      dir_origins.push_back(origin);
+    };
+    for (const auto& d : options.directories) add(d, "explicit");
+    if (options.use_environment) {
+      if (const char* env = std::getenv(kEnvVar)) {
+        std::string_view s(env);
+        while (!s.empty()) {
+          const auto colon = s.find(':');
+          const std::string_view part = s.substr(0, colon);
+          if (!part.empty()) add(fs::path(std::string(part)), kEnvVar);
+          if (colon == std::string_view::npos) break;
+          s.remove_prefix(colon + 1);
+        }
+      }
+    }
+    if (options.use_default_directories)
+      for (const auto& d : default_directories()) add(d, "default");
+  }
+
+  /// Opens one library; returns its plugin or records a problem (and returns nullptr).
+  /// With `errors`, problems are also thrown as PluginError.
+  const Loaded* open(const fs::path& path, bool throw_on_error) {
+    auto fail = [&](std::string reason, std::string kind = {},
+                    std::string name = {}) -> const Loaded* {
+      Problem p{path, std::move(reason), std::move(kind), std::move(name)};
+      if (throw_on_error) throw PluginError(p.path.string() + ": " + p.reason);
+      problems.push_back(std::move(p));
+      return nullptr;
+    };
+    const std::string no_record = std::string("not a belay plugin: the library exports no '") +
+                                  record_symbol +
+                                  "' symbol (a plugin declares itself with BELAY_PLUGIN)";
+    // Check the symbol table before running any code of the library. Boost.DLL reads the static
+    // symbol table (.symtab), which `strip` removes: without one, the check is done after loading.
+    try {
+      boost::dll::library_info info(boost::dll::fs::path(path.string()));
+      const auto symbols = info.symbols();
+      if (!symbols.empty() &&
+          std::find(symbols.begin(), symbols.end(), record_symbol) == symbols.end())
+        return fail(no_record);
+    } catch (const std::exception& e) {
+      return fail(std::string("not a loadable shared library (") + e.what() + ")");
+    }
+    auto library = std::make_shared<boost::dll::shared_library>();
+    try {
+      library->load(boost::dll::fs::path(path.string()),
+                    boost::dll::load_mode::rtld_now | boost::dll::load_mode::rtld_local);
+    } catch (const std::exception& e) {
+      return fail("cannot load: " + loader_message(e));
+    }
+    if (!library->has(record_symbol)) return fail(no_record);
+    const Record* record = nullptr;
+    try {
+      record = library->get_alias<const Record*()>(record_symbol)();
+    } catch (const std::exception& e) {
+      return fail(std::string("cannot read the plugin record: ") + e.what());
+    }
+    if (!record) return fail("the plugin record function returned null");
+    const std::string kind = record->kind ? record->kind : "";
+    const std::string name = record->name ? record->name : "";
+    if (record->api_version != api_version())
+      return fail("built against plugin API version " + std::to_string(record->api_version) +
+                      ", but this belay uses plugin API version " + std::to_string(api_version()) +
+                      "; rebuild the plugin against this belay",
+                  kind, name);
+    if (kind.empty() || name.empty()) return fail("the plugin record has an empty kind or name");
+    for (const auto& other : plugins) {
+      if (other.info.kind == kind && other.info.name == name)
+        return fail(kind + " plugin '" + name + "' is already provided by " +
+                        other.info.path.string() + " (earlier in the search path); ignored",
+                    kind, name);
+    }
+    Loaded loaded;
+    loaded.library = std::move(library);
+    loaded.record = record;
+    loaded.info.kind = kind;
+    loaded.info.name = name;
+    loaded.info.version = record->version ? record->version : "";
+    loaded.info.doc = record->doc ? record->doc : "";
+    loaded.info.interface = record->interface ? record->interface : "";
+    loaded.info.api_version = record->api_version;
+    loaded.info.path = path;
+    if (record->schema) {
+      try {
+        loaded.info.schema = record->schema();
+      } catch (const std::exception& e) {
+        return fail(std::string("the plugin's options schema is invalid: ") + e.what(), kind, name);
+      }
+    }
+    plugins.push_back(std::move(loaded));
+    return &plugins.back();
+  }
+
+  void scan() {
+    for (const auto& dir : dirs) {
+      std::error_code ec;
+      if (!fs::is_directory(dir, ec)) continue;
+      std::vector<fs::path> files;
+      for (const auto& entry : fs::directory_iterator(dir, ec)) {
+        if (is_plugin_file_name(entry.path()) && entry.is_regular_file(ec))
+          files.push_back(entry.path());
+      }
+      std::sort(files.begin(), files.end());
+      for (const auto& f : files) {
+        const fs::path c = normal(f);
+        if (!seen.insert(c).second) continue;
+        open(f, false);
+      }
+    }
+  }
+
+  std::string search_path_text() const {
+    std::string s;
+    for (std::size_t i = 0; i < dirs.size(); ++i) {
+      std::error_code ec;
+      s += "\n    " + dirs[i].string() + " [" + dir_origins[i] + "]";
+      if (!fs::is_directory(dirs[i], ec)) s += " (does not exist)";
+    }
+    if (dirs.empty()) s += "\n    (none)";
+    if (options.use_environment) {
+      const char* env = std::getenv(kEnvVar);
+      s += std::string("\n  ") + kEnvVar +
+           (env ? "=" + std::string(env) : std::string(" is not set"));
+    }
+    return s;
+  }
+
+  const Loaded& find(std::string_view kind, std::string_view name) const {
+    for (const auto& p : plugins)
+      if (p.info.kind == kind && p.info.name == name) return p;
+
+    std::string msg;
+    bool wrong_version = false;
+    for (const auto& pr : problems) {
+      if (pr.kind == kind && pr.name == name &&
+          pr.reason.find("API version") != std::string::npos) {
+        msg = std::string(kind) + " plugin '" + std::string(name) + "' in " + pr.path.string() +
+              " is unusable: " + pr.reason;
+        wrong_version = true;
+      }
+    }
+    if (msg.empty()) {
+      msg = "no " + std::string(kind) + " plugin named '" + std::string(name) + "'";
+      std::vector<std::string> same_kind;
+      for (const auto& p : plugins)
+        if (p.info.kind == kind) same_kind.push_back(p.info.name);
+      std::sort(same_kind.begin(), same_kind.end());
+      const std::string close = suggest(name, same_kind);
+      if (!close.empty()) msg += "; did you mean '" + close + "'?";
+      if (!same_kind.empty()) {
+        msg += "\n  known " + std::string(kind) + " plugins:";
+        for (const auto& n : same_kind) {
+          for (const auto& p : plugins)
+            if (p.info.kind == kind && p.info.name == n)
+              msg += "\n    " + n + " " + p.info.version + " (" + p.info.path.string() + ")" +
+                     (p.info.doc.empty() ? "" : ": " + p.info.doc);
+        }
+      } else {
+        std::set<std::string> kinds;
+        for (const auto& p : plugins) kinds.insert(p.info.kind);
+        msg += "\n  there are no " + std::string(kind) + " plugins; known kinds: ";
+        if (kinds.empty()) msg += "(none: no plugins were found)";
+        bool first = true;
+        for (const auto& k : kinds) {
+          msg += (first ? "" : ", ") + k;
+          first = false;
+        }
+      }
+    }
+    if (!problems.empty() && !wrong_version) {
+      msg += "\n  libraries that could not be used:";
+      for (const auto& pr : problems) msg += "\n    " + pr.path.string() + ": " + pr.reason;
+    }
+    msg += "\n  searched:" + search_path_text();
+    throw PluginError(msg);
+  }
+};
+
+Registry::Registry() : Registry(SearchOptions{}) {}
+
+Registry::Registry(SearchOptions options) : impl_(std::make_unique<Impl>()) {
+  impl_->options = std::move(options);
+  impl_->build_search_path();
+  impl_->scan();
+}
+
+Registry::~Registry() = default;
+Registry::Registry(Registry&&) noexcept = default;
+Registry& Registry::operator=(Registry&&) noexcept = default;
+
+std::vector<fs::path> Registry::default_directories() {
+  std::vector<fs::path> out;
+  fs::path self;
+  try {
+    self = fs::path(boost::dll::this_line_location().string());
+  } catch (const std::exception&) {
+  }
+  const std::string build_root = BELAY_PLUGIN_BUILD_ROOT;
+  const bool in_build_tree =
+      !build_root.empty() && !self.empty() &&
+      normal(self).string().rfind(normal(fs::path(build_root)).string(), 0) == 0;
+  if (in_build_tree) {
+    out.emplace_back(BELAY_PLUGIN_BUILD_DIR);
+  } else {
+    if (!self.empty()) {
+      // Relocatable install: <prefix>/lib/libbelay_plugin.so or <prefix>/bin/<program>.
+      out.push_back((self.parent_path() / "belay" / "plugins").lexically_normal());
+      out.push_back((self.parent_path() / ".." / BELAY_PLUGIN_INSTALL_LIBDIR / "belay" / "plugins")
+                        .lexically_normal());
+    }
+    if (std::string(BELAY_PLUGIN_INSTALL_DIR).size() > 0)
+      out.emplace_back(BELAY_PLUGIN_INSTALL_DIR);
+  }
+  return out;
+}
+
+const std::vector<fs::path>& Registry::search_path() const {
+  return impl_->dirs;
+}
+
+void Registry::rescan() {
+  impl_->build_search_path();
+  // Problems are recomputed for libraries not yet loaded.
+  for (auto& p : impl_->problems) impl_->seen.erase(normal(p.path));
+  impl_->problems.clear();
+  impl_->scan();
+}
+
+std::vector<PluginInfo> Registry::list(std::string_view kind) const {
+  std::vector<PluginInfo> out;
+  for (const auto& p : impl_->plugins)
+    if (kind.empty() || p.info.kind == kind) out.push_back(p.info);
+  std::sort(out.begin(), out.end(), [](const PluginInfo& a, const PluginInfo& b) {
+    return std::tie(a.kind, a.name) < std::tie(b.kind, b.name);
+  });
+  return out;
+}
+
+std::vector<std::string> Registry::kinds() const {
+  std::set<std::string> k;
+  for (const auto& p : impl_->plugins) k.insert(p.info.kind);
+  return {k.begin(), k.end()};
+}
+
+const std::vector<Problem>& Registry::problems() const {
+  return impl_->problems;
+}
+
+const PluginInfo* Registry::try_find(std::string_view kind, std::string_view name) const {
+  for (const auto& p : impl_->plugins)
+    if (p.info.kind == kind && p.info.name == name) return &p.info;
+  return nullptr;
+}
+
+const PluginInfo& Registry::find(std::string_view kind, std::string_view name) const {
+  return impl_->find(kind, name).info;
+}
+
+const PluginInfo& Registry::load_library(const fs::path& file_or_name) {
+  std::vector<fs::path> candidates;
+  const std::string text = file_or_name.string();
+  if (text.find('/') != std::string::npos) {
+    candidates.push_back(file_or_name);
+  } else {
+    for (const auto& d : impl_->dirs) {
+      candidates.push_back(d / file_or_name);
+      if (!is_plugin_file_name(file_or_name)) candidates.push_back(d / ("lib" + text + ".so"));
+    }
+  }
+  std::string tried;
+  for (const auto& c : candidates) {
+    std::error_code ec;
+    if (!fs::exists(c, ec)) {
+      tried += "\n    " + c.string() + ": no such file";
+      continue;
+    }
+    const fs::path n = normal(c);
+    for (const auto& p : impl_->plugins)
+      if (normal(p.info.path) == n) return p.info;
+    try {
+      const Loaded* l = impl_->open(c, true);
+      impl_->seen.insert(n);
+      return l->info;
+    } catch (const PluginError& e) {
+      tried += "\n    " + std::string(e.what());
+    }
+  }
+  throw PluginError("cannot load plugin library '" + text + "'; tried:" +
+                    (tried.empty() ? std::string("\n    (no search directories)") : tried) +
+                    "\n  search path:" + impl_->search_path_text());
+}
+
+std::shared_ptr<void> Registry::create_erased(std::string_view kind, std::string_view name,
+                                              std::string_view interface,
+                                              const config::Node& options,
+                                              std::string_view key_path) const {
+  const Loaded& p = impl_->find(kind, name);
+  if (p.info.interface != interface)
+    throw PluginError(std::string(kind) + " plugin '" + std::string(name) + "' (" +
+                      p.info.path.string() + ") implements interface '" + p.info.interface +
+                      "', but '" + std::string(interface) + "' was requested");
+  const config::Options validated = config::validate(options, p.info.schema, key_path);
+  std::shared_ptr<void> object;
+  try {
+    object = p.record->create(validated);
+  } catch (const config::ConfigError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw PluginError(std::string(kind) + " plugin '" + std::string(name) + "' (" +
+                      p.info.path.string() + ") failed to create its object: " + e.what());
+  }
+  if (!object)
+    throw PluginError(std::string(kind) + " plugin '" + std::string(name) + "' (" +
+                      p.info.path.string() + ") returned no object");
+  auto holder = std::make_shared<Holder>(Holder{p.library, std::move(object)});
+  void* raw = holder->object.get();
+  return std::shared_ptr<void>(std::move(holder), raw);
+}
+
+std::string Registry::describe(bool with_options) const {
+  std::string s;
+  const auto all = list();
+  if (all.empty()) s += "no plugins found\n";
+  for (const auto& p : all) {
+    s += p.kind + " " + p.name + " " + p.version + "  " + p.path.string() + "\n";
+    if (!p.doc.empty()) s += "    " + p.doc + "\n";
+    if (with_options && !p.schema.empty()) s += p.schema.describe(4);
+  }
+  if (!impl_->problems.empty()) {
+    s += "libraries that could not be used:\n";
+    for (const auto& pr : impl_->problems) s += "    " + pr.path.string() + ": " + pr.reason + "\n";
+  }
+  s += "searched:" + impl_->search_path_text() + "\n";
+  return s;
+}
+
+nlohmann::json to_json(const PluginInfo& info) {
+  return nlohmann::json{{"kind", info.kind},           {"name", info.name},
+                        {"version", info.version},     {"doc", info.doc},
+                        {"interface", info.interface}, {"api_version", info.api_version},
+                        {"path", info.path.string()},  {"options", config::to_json(info.schema)}};
+}
+
+}  // namespace belay::plugin

@@ -1,0 +1,1 @@
+belay_add_test(test_config SOURCES test_config.cpp LIBS belay::config)

@@ -1,0 +1,7 @@
+belay_add_test(test_nlp
+  SOURCES
+    test_structure.cpp
+    test_violation.cpp
+    test_timed_problem.cpp
+    test_derivative_check.cpp
+  LIBS belay::nlp)

@@ -1,0 +1,2 @@
+# transcriptions/: turning an ocp::Problem into an nlp::StagedProblem (ocp::Transcription).
+add_subdirectory(multiple_shooting)
