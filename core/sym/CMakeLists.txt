@@ -9,5 +9,10 @@ belay_add_library(sym
     src/derivative.cpp
     src/compiler.cpp
     src/function.cpp
+    src/codegen.cpp
+    src/parse.cpp
   PUBLIC_DEPS Eigen3::Eigen
-  PRIVATE_DEPS Threads::Threads)
+  PRIVATE_DEPS Threads::Threads ${CMAKE_DL_LIBS})
+# Eigen objects (VectorX of Expr, ...) cross this library's boundary: pin the
+# alignment so that code built with other -march flags allocates and frees alike.
+target_compile_definitions(belay_sym PUBLIC EIGEN_MAX_ALIGN_BYTES=16)

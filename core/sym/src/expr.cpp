@@ -138,8 +138,10 @@ Expr& Expr::operator/=(const Expr& b) { return *this = *this / b; }
 
 // ---- printing ----
 namespace {
-void print(std::ostream& os, const Node* n, int depth) {
-  if (depth > 64) {
+// Prints at most `budget` nodes: shared subexpressions are printed again, so an
+// unbounded print of a DAG can be exponentially long (and slow).
+void print(std::ostream& os, const Node* n, int depth, int& budget) {
+  if (depth > 64 || --budget < 0) {
     os << "...";
     return;
   }
@@ -164,22 +166,22 @@ void print(std::ostream& os, const Node* n, int depth) {
   }
   if (infix) {
     os << '(';
-    print(os, n->dep[0], depth + 1);
+    print(os, n->dep[0], depth + 1, budget);
     os << infix;
-    print(os, n->dep[1], depth + 1);
+    print(os, n->dep[1], depth + 1, budget);
     os << ')';
     return;
   }
   if (n->op == Op::Neg) {
     os << "(-";
-    print(os, n->dep[0], depth + 1);
+    print(os, n->dep[0], depth + 1, budget);
     os << ')';
     return;
   }
   os << op_name(n->op) << '(';
   for (int i = 0; i < arity(n->op); ++i) {
     if (i) os << ',';
-    print(os, n->dep[i], depth + 1);
+    print(os, n->dep[i], depth + 1, budget);
   }
   os << ')';
 }
@@ -188,7 +190,8 @@ void print(std::ostream& os, const Node* n, int depth) {
 std::string Expr::str() const {
   std::ostringstream os;
   os.precision(17);
-  print(os, node_, 0);
+  int budget = 400;
+  print(os, node_, 0, budget);
   return os.str();
 }
 std::ostream& operator<<(std::ostream& os, const Expr& e) { return os << e.str(); }
@@ -202,6 +205,7 @@ bool is_c(const Expr& e, double v) { return detail::is_const(e.node(), v); }
 }  // namespace
 
 Expr make(Op op, const Expr& a) {
+  if (arity(op) != 1) throw std::invalid_argument(std::string("sym::make: ") + op_name(op) + " is not unary");
   Node* x = a.node();
   if (x->op == Op::Const) return Expr::constant(detail::apply(op, x->value, 0, 0));
   switch (op) {
@@ -227,11 +231,11 @@ Expr make(Op op, const Expr& a) {
       break;
     default: break;
   }
-  if (arity(op) != 1) throw std::invalid_argument(std::string("sym::make: ") + op_name(op) + " is not unary");
   return adopt(detail::intern(op, x, nullptr, nullptr));
 }
 
 Expr make(Op op, const Expr& a0, const Expr& b0) {
+  if (arity(op) != 2) throw std::invalid_argument(std::string("sym::make: ") + op_name(op) + " is not binary");
   Node* x = a0.node();
   Node* y = b0.node();
   const bool xc = x->op == Op::Const, yc = y->op == Op::Const;
@@ -293,9 +297,7 @@ Expr make(Op op, const Expr& a0, const Expr& b0) {
     case Op::Or:
       if ((xc && x->value != 0) || (yc && y->value != 0)) return Expr(1.0);
       break;
-    default:
-      if (arity(op) != 2) throw std::invalid_argument(std::string("sym::make: ") + op_name(op) + " is not binary");
-      break;
+    default: break;
   }
   // Canonical operand order for commutative operations, so that a+b and b+a share a node.
   if (detail::is_commutative(op) && x->id > y->id) std::swap(x, y);

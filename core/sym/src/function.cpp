@@ -93,6 +93,8 @@ Function::Function(std::string name, std::vector<Port> inputs, std::vector<Port>
   detail::NodeMap owner(64);  // symbol -> input port
   std::unordered_map<const Node*, int> elem;
   for (std::size_t i = 0; i < inputs.size(); ++i) {
+    if (!inputs[i].value.sparsity.is_dense())
+      throw std::invalid_argument(where + ": input '" + inputs[i].name + "' is sparse; inputs must be dense");
     const auto& nz = inputs[i].value.nonzeros;
     for (std::size_t j = 0; j < nz.size(); ++j) {
       Node* s = nz[j].node();

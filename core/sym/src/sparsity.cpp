@@ -17,8 +17,10 @@ Sparsity::Sparsity(int rows, int cols, std::vector<int> colind, std::vector<int>
   if (static_cast<int>(colind_.size()) != cols + 1) fail("colind must have cols+1 entries");
   if (colind_.front() != 0 || colind_.back() != static_cast<int>(row_.size()))
     fail("colind must start at 0 and end at nnz");
-  for (int j = 0; j < cols; ++j) {
+  // colind first, entirely: the row loop below trusts it to stay inside row_.
+  for (int j = 0; j < cols; ++j)
     if (colind_[j + 1] < colind_[j]) fail("colind decreases at column " + std::to_string(j));
+  for (int j = 0; j < cols; ++j) {
     for (int k = colind_[j]; k < colind_[j + 1]; ++k) {
       if (row_[k] < 0 || row_[k] >= rows) fail("row index out of range in column " + std::to_string(j));
       if (k > colind_[j] && row_[k] <= row_[k - 1])

@@ -115,7 +115,7 @@ class Function {
   // inputs in wrt (in that order), lower triangle, as output "hess_lag".
   // f (objective) and g (constraints) are output indices; either may be -1
   // (absent). Inputs: this Function's inputs, then "sigma" (scalar, if f >= 0)
-  // and "lambda" (numel(g), if g >= 0).
+  // and "lambda" (one multiplier per nonzero of g, nnz_out(g), if g >= 0).
   Function lagrangian_hessian(const std::vector<int>& wrt, int objective, int constraints) const;
 
   // ---- native code ----
