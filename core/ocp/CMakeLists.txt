@@ -1,5 +1,5 @@
 # core/ocp: the optimal-control problem, independent of any transcription, and the
 # plugin interfaces (Model, Term, Integrator, Transcription) defined over it.
 belay_add_library(ocp
-  SOURCES src/variables.cpp src/horizon.cpp src/term.cpp src/problem.cpp
-  PUBLIC_DEPS belay::nlp belay::sym)
+  SOURCES src/variables.cpp src/horizon.cpp src/term.cpp src/problem.cpp src/options.cpp
+  PUBLIC_DEPS belay::nlp belay::sym belay::config)

@@ -1,0 +1,2 @@
+# terms: cost and constraint term plugins.
+add_subdirectory(generic)

@@ -1,0 +1,127 @@
+// core/ocp options helpers: the "at" placement option, number-or-list options, variable names.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "belay/ocp/options.hpp"
+#include "fixture.hpp"
+
+using namespace termtest;
+using ocp::Placement;
+
+namespace {
+cfg::Schema at_schema(const std::string& def = "all") {
+  cfg::Schema s;
+  s.add(ocp::placement_option(def));
+  s.add(ocp::numbers_option("lower"));
+  s.add(cfg::Option::string_vector("variables"));
+  return s;
+}
+Placement at(const std::string& yaml) { return ocp::placement_from(options(yaml, at_schema())); }
+}  // namespace
+
+TEST_CASE("placement: the forms of 'at'", "[options]") {
+  CHECK(at("{}").where == Placement::Where::all);
+  CHECK(ocp::placement_from(options("{}", at_schema("final"))).where == Placement::Where::final);
+  CHECK(at("at: all").where == Placement::Where::all);
+  CHECK(at("at: initial").where == Placement::Where::initial);
+  CHECK(at("at: final").where == Placement::Where::final);
+  CHECK(at("at: intervals").where == Placement::Where::intervals);
+  const Placement a = at("at: action:stance");
+  CHECK(a.where == Placement::Where::action);
+  CHECK(a.action == "stance");
+  CHECK(a.include_final);
+  const Placement b = at("at: action:flight:no_final");
+  CHECK(b.action == "flight");
+  CHECK_FALSE(b.include_final);
+  const Placement r = at("at: [2, -3]");
+  CHECK(r.where == Placement::Where::range);
+  CHECK(r.first == 2);
+  CHECK(r.last == -3);
+  const Placement k = at("at: 4");
+  CHECK(k.where == Placement::Where::range);
+  CHECK(k.first == 4);
+  CHECK(k.last == 4);
+  CHECK(r.resolve(10, {}) == std::vector<int>{2, 3, 4, 5, 6, 7, 8});
+  for (const auto* text : {"all", "initial", "final", "intervals", "action:a", "action:a:no_final"}) {
+    Placement p = at(std::string("at: \"") + text + "\"");
+    CHECK(ocp::placement_text(p) == text);
+  }
+  CHECK(ocp::placement_text(r) == "[2, -3]");
+}
+
+TEST_CASE("placement: errors are located at the key", "[options]") {
+  for (const auto* bad : {"at: everywhere", "at: [1, 2, 3]", "at: [a, 2]", "at: [5, 2]", "at: {x: 1}",
+                          "at: \"action:\"", "at: \"action:a:b\""}) {
+    INFO(bad);
+    auto e = config_error([&] { (void)at(std::string("variables: [x]\n") + bad); });
+    CHECK(e.file() == "terms.yaml");
+    CHECK(e.line() == 2);
+    CHECK(e.key().rfind("terms[0].options.at", 0) == 0);
+  }
+  auto e = config_error([&] { (void)at("at: everywhere"); });
+  CHECK(e.message().find("unknown placement 'everywhere'") != std::string::npos);
+  CHECK(e.message().find("action:NAME") != std::string::npos);
+  auto f = config_error([&] { (void)at("at: [0, x]"); });
+  CHECK(f.key() == "terms[0].options.at[1]");
+}
+
+TEST_CASE("numbers: a number or a list", "[options]") {
+  auto n = ocp::numbers_from(options("lower: 2.5", at_schema()), "lower");
+  REQUIRE(n);
+  CHECK(n->scalar);
+  CHECK(n->values == std::vector<double>{2.5});
+  auto l = ocp::numbers_from(options("lower: [1, -.inf, .inf, -2e-3]", at_schema()), "lower");
+  REQUIRE(l);
+  CHECK_FALSE(l->scalar);
+  REQUIRE(l->values.size() == 4);
+  CHECK(std::isinf(l->values[1]));
+  CHECK(l->values[1] < 0);
+  CHECK(l->values[3] == Approx(-2e-3));
+  CHECK_FALSE(ocp::numbers_from(options("{}", at_schema()), "lower"));
+  const auto o = options("lower: [1, 2]", at_schema());
+  CHECK(ocp::numbers_from(o, "lower")->sized(2, o, "lower", "") == std::vector<double>{1, 2});
+  auto e = config_error([&] { (void)ocp::numbers_from(o, "lower")->sized(3, o, "lower", "3 things"); });
+  CHECK(e.key() == "terms[0].options.lower");
+  CHECK(e.message().find("wrong size") != std::string::npos);
+  auto bad = config_error([&] { (void)ocp::numbers_from(options("lower: [1, x]", at_schema()), "lower"); });
+  CHECK(bad.key() == "terms[0].options.lower[1]");
+  CHECK(bad.line() == 1);
+  auto quoted = config_error([&] { (void)ocp::numbers_from(options("lower: '3'", at_schema()), "lower"); });
+  CHECK(quoted.key() == "terms[0].options.lower");
+}
+
+TEST_CASE("variables: names, vector bases and unknown names", "[options]") {
+  Fixture fx;
+  const auto o = options("\nvariables: [q2, v, \"w[1]\", T, dt]", at_schema());
+  const auto vars = ocp::resolve_variables(o.get<std::vector<std::string>>("variables"), fx.stage(), o, "variables");
+  REQUIRE(vars.size() == 7);
+  using K = ocp::StageVariable::Kind;
+  CHECK((vars[0].kind == K::state && vars[0].index == 1 && vars[0].name == "q2"));
+  CHECK((vars[1].kind == K::state && vars[1].index == 2 && vars[1].name == "v[0]"));
+  CHECK((vars[3].kind == K::state && vars[3].index == 4));
+  CHECK((vars[4].kind == K::control && vars[4].index == 2 && vars[4].name == "w[1]"));
+  CHECK((vars[5].kind == K::parameter && vars[5].index == 0));
+  CHECK(vars[6].kind == K::dt);
+  CHECK(ocp::stage_value(fx.stage(), vars[4]).is_same(fx.u[2]));
+  CHECK_FALSE(ocp::available(fx.stage(false), vars[4]));
+  CHECK(ocp::available(fx.stage(false), vars[0]));
+  CHECK_THROWS_AS(ocp::stage_value(fx.stage(false), vars[4]), std::out_of_range);
+
+  const auto bad = options("\nvariables: [q1, foo]", at_schema());
+  auto e = config_error(
+      [&] { (void)ocp::resolve_variables(bad.get<std::vector<std::string>>("variables"), fx.stage(), bad, "variables"); });
+  CHECK(e.key() == "terms[0].options.variables");
+  CHECK(e.file() == "terms.yaml");
+  CHECK(e.line() == 2);
+  CHECK(e.message().find("unknown variable 'foo'") != std::string::npos);
+  CHECK(e.message().find("q1, q2, v[0], v[1], v[2], u, w[0], w[1], T, dt") != std::string::npos);
+
+  // A kind that is not allowed.
+  auto k = config_error([&] {
+    (void)ocp::resolve_variables({"u"}, fx.stage(), bad, "variables", {.states = true, .controls = false});
+  });
+  CHECK(k.message().find("cannot be used here") != std::string::npos);
+  auto dup = config_error([&] { (void)ocp::resolve_variables({"v", "v[1]"}, fx.stage(), bad, "variables"); });
+  CHECK(dup.message().find("twice") != std::string::npos);
+}
