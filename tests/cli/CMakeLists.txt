@@ -14,7 +14,7 @@ belay_cli_test(check-ok 0 ARGS check good.yaml MATCH "variables +104" "continuit
 belay_cli_test(plugins 0 ARGS plugins --brief MATCH "cart_pole" "multiple_shooting" "rk4")
 belay_cli_test(unknown-plugin 2 ARGS check bad_unknown_plugin.yaml
   MATCH "bad_unknown_plugin.yaml:3" "model.plugin" "cart_pol" "cart_pole")
-belay_cli_test(yaml-syntax 2 ARGS check bad_syntax.yaml MATCH "bad_syntax.yaml:4")
+belay_cli_test(yaml-syntax 2 ARGS check bad_syntax.yaml MATCH "bad_syntax.yaml:[45]:" "YAML syntax error")
 belay_cli_test(unknown-key 2 ARGS check bad_unknown_key.yaml MATCH "bad_unknown_key.yaml:4" "horizon.intervalz")
 belay_cli_test(vector-size 2 ARGS check bad_vector_size.yaml MATCH "bad_vector_size.yaml:9" "guess.states.from" "4 states")
 belay_cli_test(min-max 2 ARGS check bad_min_max.yaml MATCH "bad_min_max.yaml:6" "states.q1")

@@ -225,7 +225,7 @@ TEST_CASE("derivative Functions keep the inputs of their source", "[function]") 
   CHECK(lh({{0, 0, 0}, {1, 2, 3, 4}, {0.5}, {3.0}})[0] == Vec{3.0});
 }
 
-TEST_CASE("sparse constraint outputs: lambda has one entry per element (function.hpp)",
+TEST_CASE("sparse constraint outputs: lambda has one entry per nonzero of g (function.hpp)",
           "[function]") {
   VectorX x = belay::sym::symbols("x", 2);
   // g is 3x1 with nonzeros at rows 0 and 2.
@@ -234,8 +234,13 @@ TEST_CASE("sparse constraint outputs: lambda has one entry per element (function
   const Function h = f.lagrangian_hessian({0}, -1, 0);
   REQUIRE(h.n_in() == 2);
   CHECK(h.name_in(1) == "lambda");
-  // function.hpp: inputs ... "lambda" (numel(g), if g >= 0).
-  CHECK(h.nnz_in(1) == 3);
+  // function.hpp: inputs ... "lambda" (one multiplier per nonzero of g, nnz_out(g)).
+  CHECK(h.nnz_in(1) == 2);
+  // lambda = (1, 1): H = d2(x0^2 + x0 x1) = [[2, 1], [1, 0]], lower triangle (0,0), (1,0).
+  auto r = h({{0.3, -0.4}, {1.0, 1.0}});
+  REQUIRE(h.nnz_out(0) == 2);
+  CHECK(r[0][0] == 2.0);
+  CHECK(r[0][1] == 1.0);
 }
 
 TEST_CASE("many ports: the checked path beyond the on-stack buffers", "[function]") {

@@ -15,9 +15,13 @@ using config::Schema;
 
 namespace {
 
-Schema plugin_schema() {
-  return Schema{Option::string("plugin").required().doc("Name of the plugin"),
-                Option::any("options").doc("The plugin's options (validated against its own schema)")};
+// An optional section (solver, integrator) must not demand its plugin name when
+// the section itself is absent, so only required sections require it here;
+// create() checks the name of a section that is present.
+Schema plugin_schema(bool required = true) {
+  Option plugin = Option::string("plugin").doc("Name of the plugin");
+  if (required) plugin.required();
+  return Schema{plugin, Option::any("options").doc("The plugin's options (validated against its own schema)")};
 }
 
 Schema variable_schema() {
@@ -53,8 +57,8 @@ Schema problem_schema() {
                 Option::map("guess", guess),
                 Option::list("terms", plugin_schema()).doc("Costs and constraints"),
                 Option::map("transcription", plugin_schema()).required(),
-                Option::map("integrator", plugin_schema()),
-                Option::map("solver", plugin_schema()),
+                Option::map("integrator", plugin_schema(false)),
+                Option::map("solver", plugin_schema(false)),
                 Option::any("output").doc("Free-form settings of the tools (plots, viewer)")};
 }
 
@@ -87,6 +91,7 @@ void apply_variables(const config::Node* node, const std::string& key, ocp::Vari
 template <class T>
 std::shared_ptr<T> create(plugin::Registry& registry, const Options& section, const std::string& role,
                           std::vector<PluginUse>& uses) {
+  if (!section.has("plugin")) throw section.error("plugin", "missing required key 'plugin' (the name of the " + std::string(T::plugin_kind) + " plugin)");
   const std::string name = section.get<std::string>("plugin");
   config::Node options = section.has("options") ? section.get<config::Node>("options") : config::Node{};
   try {
@@ -231,8 +236,10 @@ Setup build_setup(config::Node document, plugin::Registry& registry) {
 
   // Transcription, integrator, solver.
   s.transcription = create<ocp::Transcription>(registry, top.get<Options>("transcription"), "transcription", s.plugins);
-  if (top.has("integrator")) s.integrator = create<ocp::Integrator>(registry, top.get<Options>("integrator"), "integrator", s.plugins);
-  if (top.has("solver")) s.solver = create<nlp::Solver>(registry, top.get<Options>("solver"), "solver", s.plugins);
+  // Optional sections: present in the document, not merely defaulted by the schema.
+  if (document.find("integrator"))
+    s.integrator = create<ocp::Integrator>(registry, top.get<Options>("integrator"), "integrator", s.plugins);
+  if (document.find("solver")) s.solver = create<nlp::Solver>(registry, top.get<Options>("solver"), "solver", s.plugins);
 
   try {
     p.validate();
