@@ -18,7 +18,8 @@ struct CheckArgs {
 }  // namespace
 
 Command add_check(CLI::App& app) {
-  auto* cmd = app.add_subcommand("check", "Validate a problem and print its NLP size; solves nothing");
+  auto* cmd =
+      app.add_subcommand("check", "Validate a problem and print its NLP size; solves nothing");
   auto a = std::make_shared<CheckArgs>();
   cmd->add_option("problem", a->file, "Problem config (YAML)")->required();
   cmd->add_option("--set", a->sets, "Override a config value: key.path=value")->take_all();
@@ -33,15 +34,17 @@ Command add_check(CLI::App& app) {
       return 0;
     }
     std::cout << fmt::format("{}: ok\n", a->file);
-    std::cout << fmt::format("  variables    {}\n  constraints  {} ({} equalities, {} inequalities)\n",
-                             j["variables"].get<int>(), j["constraints"].get<int>(), j["equalities"].get<int>(),
-                             j["inequalities"].get<int>());
-    std::cout << fmt::format("  nonzeros     Jacobian {}, Hessian (lower) {}\n", j["jacobian_nonzeros"].get<int>(),
-                             j["hessian_nonzeros"].get<int>());
+    std::cout << fmt::format(
+        "  variables    {}\n  constraints  {} ({} equalities, {} inequalities)\n",
+        j["variables"].get<int>(), j["constraints"].get<int>(), j["equalities"].get<int>(),
+        j["inequalities"].get<int>());
+    std::cout << fmt::format("  nonzeros     Jacobian {}, Hessian (lower) {}\n",
+                             j["jacobian_nonzeros"].get<int>(), j["hessian_nonzeros"].get<int>());
     std::cout << "  rows per term family:\n";
     for (const auto& f : j["families"])
-      std::cout << fmt::format("    {:<28} {:>6} rows {:>6} cost terms\n", f["family"].get<std::string>(),
-                               f["rows"].get<int>(), f["cost_terms"].get<int>());
+      std::cout << fmt::format("    {:<28} {:>6} rows {:>6} cost terms\n",
+                               f["family"].get<std::string>(), f["rows"].get<int>(),
+                               f["cost_terms"].get<int>());
     return 0;
   };
 }

@@ -7,7 +7,8 @@
 namespace belay::app {
 
 Command add_plugins(CLI::App& app) {
-  auto* cmd = app.add_subcommand("plugins", "List every plugin found: kind, name, version, path, doc, options");
+  auto* cmd = app.add_subcommand(
+      "plugins", "List every plugin found: kind, name, version, path, doc, options");
   auto brief = std::make_shared<bool>(false);
   cmd->add_flag("--brief", *brief, "Without the options");
   return [cmd, brief] {

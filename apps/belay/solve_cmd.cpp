@@ -18,7 +18,8 @@ struct SolveArgs {
 }  // namespace
 
 Command add_solve(CLI::App& app) {
-  auto* cmd = app.add_subcommand("solve", "Solve a problem and write result.json and CSV trajectories");
+  auto* cmd =
+      app.add_subcommand("solve", "Solve a problem and write result.json and CSV trajectories");
   auto a = std::make_shared<SolveArgs>();
   cmd->add_option("problem", a->file, "Problem config (YAML)")->required();
   cmd->add_option("--set", a->sets, "Override a config value: key.path=value")->take_all();
@@ -32,10 +33,13 @@ Command add_solve(CLI::App& app) {
     std::cout << fmt::format("belay: {} variables, {} constraints\n", nlp.n_var(), nlp.n_con());
     nlp::Result r = s.solver->solve(nlp);
     run::write_result(a->out, s, *disc, r);
-    std::cout << fmt::format("belay: {} after {} iterations, objective {:.10g}, violation {:.3g}, {:.3f} s ({:.3f} s in evaluations)\n",
-                             r.stats.status, r.stats.iterations, r.stats.objective, r.stats.constraint_violation,
-                             r.stats.wall_time, r.stats.eval_time);
-    std::cout << fmt::format("belay: result written to {}/result.json{}\n", a->out, r.stats.success ? "" : " (marked failed)");
+    std::cout << fmt::format(
+        "belay: {} after {} iterations, objective {:.10g}, violation {:.3g}, {:.3f} s ({:.3f} s in "
+        "evaluations)\n",
+        r.stats.status, r.stats.iterations, r.stats.objective, r.stats.constraint_violation,
+        r.stats.wall_time, r.stats.eval_time);
+    std::cout << fmt::format("belay: result written to {}/result.json{}\n", a->out,
+                             r.stats.success ? "" : " (marked failed)");
     return r.stats.success ? 0 : 1;
   };
 }

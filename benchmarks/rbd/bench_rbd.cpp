@@ -57,23 +57,36 @@ int main(int argc, char** argv) {
     std::function<double()> f;
   };
   const Row rows[] = {
-      {"forward_kinematics(q)", [&] { forward_kinematics(m, d, q); return d.oMi.back().p[0]; }},
+      {"forward_kinematics(q)",
+       [&] {
+         forward_kinematics(m, d, q);
+         return d.oMi.back().p[0];
+       }},
       {"rnea(q, v, a)", [&] { return rnea(m, d, q, v, a)[0]; }},
       {"nonlinear_effects(q, v)", [&] { return nonlinear_effects(m, d, q, v)[0]; }},
       {"generalized_gravity(q)", [&] { return generalized_gravity(m, d, q)[0]; }},
       {"crba(q)", [&] { return crba(m, d, q)(0, 0); }},
       {"compute_frame_jacobian LOCAL",
-       [&] { compute_frame_jacobian(m, d, q, foot, ReferenceFrame::Local, J); return J(0, 0); }},
+       [&] {
+         compute_frame_jacobian(m, d, q, foot, ReferenceFrame::Local, J);
+         return J(0, 0);
+       }},
       {"compute_frame_jacobian LOCAL_WORLD_ALIGNED",
-       [&] { compute_frame_jacobian(m, d, q, foot, ReferenceFrame::LocalWorldAligned, J); return J(0, 0); }},
+       [&] {
+         compute_frame_jacobian(m, d, q, foot, ReferenceFrame::LocalWorldAligned, J);
+         return J(0, 0);
+       }},
       {"compute_frame_jacobian WORLD",
-       [&] { compute_frame_jacobian(m, d, q, foot, ReferenceFrame::World, J); return J(0, 0); }},
+       [&] {
+         compute_frame_jacobian(m, d, q, foot, ReferenceFrame::World, J);
+         return J(0, 0);
+       }},
       {"compute_joint_jacobians(q)", [&] { return compute_joint_jacobians(m, d, q)(0, 0); }},
       {"center_of_mass(q)", [&] { return center_of_mass(m, d, q)[0]; }},
       {"integrate(q, v)", [&] { return integrate<double>(m, q, v)[0]; }},
   };
-  std::printf("bench_rbd: model '%s' (nq %d, nv %d, %zu joints), frame '%s', double\n\n", m.name().c_str(), m.nq(),
-              m.nv(), m.njoints() - 1, m.frame(foot).name.c_str());
+  std::printf("bench_rbd: model '%s' (nq %d, nv %d, %zu joints), frame '%s', double\n\n",
+              m.name().c_str(), m.nq(), m.nv(), m.njoints() - 1, m.frame(foot).name.c_str());
   std::printf("| algorithm | time per call [ns] |\n|---|---:|\n");
   for (const Row& r : rows) std::printf("| %s | %.0f |\n", r.name, best_ns_per_call(r.f));
   return 0;

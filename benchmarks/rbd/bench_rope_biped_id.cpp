@@ -37,20 +37,23 @@ double best_us(const std::function<void()>& f) {
   for (int b = 0; b < 11; ++b) {
     const auto t0 = std::chrono::steady_clock::now();
     for (int k = 0; k < n; ++k) f();
-    best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / n);
+    best = std::min(
+        best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / n);
   }
   return best * 1e6;
 }
 
 template <typename S>
-Eigen::Matrix<S, Eigen::Dynamic, 1> residual(const rbd::Model& m, rbd::Data<S>& d, const Eigen::Matrix<S, -1, 1>& x,
+Eigen::Matrix<S, Eigen::Dynamic, 1> residual(const rbd::Model& m, rbd::Data<S>& d,
+                                             const Eigen::Matrix<S, -1, 1>& x,
                                              const rbd::FrameIndex frames[3]) {
   const int nq = m.nq(), nv = m.nv();
   const Eigen::Matrix<S, -1, 1> q = x.head(nq), v = x.segment(nq, nv), a = x.segment(nq + nv, nv);
   Eigen::Matrix<S, -1, 1> tau = rbd::rnea(m, d, q, v, a);
   rbd::compute_joint_jacobians(m, d, q);
   for (int f = 0; f < 3; ++f) {
-    const rbd::Matrix6X<S> J = rbd::get_frame_jacobian(m, d, frames[f], rbd::ReferenceFrame::LocalWorldAligned);
+    const rbd::Matrix6X<S> J =
+        rbd::get_frame_jacobian(m, d, frames[f], rbd::ReferenceFrame::LocalWorldAligned);
     const Eigen::Matrix<S, 3, 1> F = x.segment(nq + 2 * nv + 3 * f, 3);
     tau -= J.topRows(3).transpose() * F;
   }
@@ -62,7 +65,8 @@ Eigen::Matrix<S, Eigen::Dynamic, 1> residual(const rbd::Model& m, rbd::Data<S>& 
 int main(int argc, char** argv) {
   const bool jit = !(argc > 1 && std::strcmp(argv[1], "--no-jit") == 0);
   const rbd::Model m = rbd::build_model_from_urdf_file(BELAY_ROPE_BIPED_URDF);
-  const rbd::FrameIndex frames[3] = {m.frame_id("left_foot"), m.frame_id("right_foot"), m.frame_id("rope_anchor")};
+  const rbd::FrameIndex frames[3] = {m.frame_id("left_foot"), m.frame_id("right_foot"),
+                                     m.frame_id("rope_anchor")};
   const int n_in = m.nq() + 2 * m.nv() + 9;
 
   // Trace, compile, differentiate.
@@ -103,16 +107,20 @@ int main(int argc, char** argv) {
   const double tj = best_us([&] { J.eval(in1, res, ws.work.data()); });
   const double th = best_us([&] { H.eval(in2, res, ws.work.data()); });
 
-  std::printf("rope-biped inverse-dynamics residual: %d inputs, %d outputs; max |sym - double| = %.2e\n\n", n_in,
-              m.nv(), err);
-  std::printf("| evaluation | nonzeros | instructions | interpreter [us] | ratio to f |\n|---|---:|---:|---:|---:|\n");
+  std::printf(
+      "rope-biped inverse-dynamics residual: %d inputs, %d outputs; max |sym - double| = %.2e\n\n",
+      n_in, m.nv(), err);
+  std::printf(
+      "| evaluation | nonzeros | instructions | interpreter [us] | ratio to f "
+      "|\n|---|---:|---:|---:|---:|\n");
   std::printf("| double: RNEA + 3 frame Jacobians | 16 | - | %.3f | - |\n", t_num);
   std::printf("| f = tau | %d | %zu | %.3f | 1.0 |\n", f.nnz_out(0), f.n_instructions(), tf);
-  std::printf("| Jacobian dtau/dx | %d | %zu | %.3f | %.1f |\n", J.nnz_out(0), J.n_instructions(), tj, tj / tf);
-  std::printf("| Hessian of lambda^T tau (lower) | %d | %zu | %.3f | %.1f |\n", H.nnz_out(0), H.n_instructions(), th,
-              th / tf);
-  std::printf("\nconstruction: trace + compile %.1f ms, Jacobian %.1f ms, Hessian %.1f ms\n", ms(t0, t1), ms(t1, t2),
-              ms(t2, t3));
+  std::printf("| Jacobian dtau/dx | %d | %zu | %.3f | %.1f |\n", J.nnz_out(0), J.n_instructions(),
+              tj, tj / tf);
+  std::printf("| Hessian of lambda^T tau (lower) | %d | %zu | %.3f | %.1f |\n", H.nnz_out(0),
+              H.n_instructions(), th, th / tf);
+  std::printf("\nconstruction: trace + compile %.1f ms, Jacobian %.1f ms, Hessian %.1f ms\n",
+              ms(t0, t1), ms(t1, t2), ms(t2, t3));
   if (jit) {
     auto c0 = std::chrono::steady_clock::now();
     sym::Function fn = f.jit(), Jn = J.jit(), Hn = H.jit();
@@ -121,9 +129,10 @@ int main(int argc, char** argv) {
     const double nj = best_us([&] { Jn.eval(in1, res, ws.work.data()); });
     const double nh = best_us([&] { Hn.eval(in2, res, ws.work.data()); });
     std::printf("\n| native (jit, cc -O1) | time [us] | ratio to native f |\n|---|---:|---:|\n");
-    std::printf("| f | %.3f | 1.0 |\n| Jacobian | %.3f | %.1f |\n| Hessian | %.3f | %.1f |\n", nf, nj, nj / nf, nh,
-                nh / nf);
-    std::printf("\njit: %.1f s (0 when served from the cache)\n", std::chrono::duration<double>(c1 - c0).count());
+    std::printf("| f | %.3f | 1.0 |\n| Jacobian | %.3f | %.1f |\n| Hessian | %.3f | %.1f |\n", nf,
+                nj, nj / nf, nh, nh / nf);
+    std::printf("\njit: %.1f s (0 when served from the cache)\n",
+                std::chrono::duration<double>(c1 - c0).count());
   }
   return 0;
 }

@@ -13,7 +13,10 @@ class EulerPlugin final : public belay::integrators::Euler {
 belay::config::Schema euler_schema() {
   using belay::config::Option;
   return {
-      Option::integer("substeps").default_value(1).min(1).doc("Equal substeps per integration step (>= 1)"),
+      Option::integer("substeps")
+          .default_value(1)
+          .min(1)
+          .doc("Equal substeps per integration step (>= 1)"),
   };
 }
 

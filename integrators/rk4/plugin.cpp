@@ -13,11 +13,15 @@ class Rk4Plugin final : public belay::integrators::Rk4 {
 belay::config::Schema rk4_schema() {
   using belay::config::Option;
   return {
-      Option::integer("substeps").default_value(1).min(1).doc("Equal substeps per integration step (>= 1)"),
+      Option::integer("substeps")
+          .default_value(1)
+          .min(1)
+          .doc("Equal substeps per integration step (>= 1)"),
   };
 }
 
 }  // namespace
 
 BELAY_PLUGIN(belay::ocp::Integrator, Rk4Plugin, .name = "rk4", .version = "1.0.0",
-             .doc = "Classic fourth-order Runge-Kutta, symbolic, with substeps", .schema = &rk4_schema)
+             .doc = "Classic fourth-order Runge-Kutta, symbolic, with substeps",
+             .schema = &rk4_schema)

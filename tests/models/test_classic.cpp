@@ -31,7 +31,8 @@ Eigen::VectorXd traced(const ocp::Model& m, const Eigen::VectorXd& x, const Eige
   const int nx = m.states().size(), nu = m.controls().size();
   sym::VectorX xs = sym::symbols("x", nx), us = sym::symbols("u", nu);
   sym::Function f("f", {{"x", xs}, {"u", us}}, {{"dx", m.dynamics(xs, us)}});
-  auto out = f({std::vector<double>(x.data(), x.data() + nx), std::vector<double>(u.data(), u.data() + nu)})[0];
+  auto out = f({std::vector<double>(x.data(), x.data() + nx),
+                std::vector<double>(u.data(), u.data() + nu)})[0];
   return Eigen::Map<Eigen::VectorXd>(out.data(), static_cast<Eigen::Index>(out.size()));
 }
 
@@ -70,16 +71,20 @@ TEST_CASE("cart_pole (B1): variables and dynamics", "[models][cart_pole]") {
     const double q2 = x[1], dq1 = x[2], dq2 = x[3], s = std::sin(q2), c = std::cos(q2);
     Eigen::VectorXd card(4);
     card << dq1, dq2, (l * m2 * s * dq2 * dq2 + u[0] + m2 * g * c * s) / (m1 + m2 * (1 - c * c)),
-        -(l * m2 * c * s * dq2 * dq2 + u[0] * c + (m1 + m2) * g * s) / (l * m1 + l * m2 * (1 - c * c));
+        -(l * m2 * c * s * dq2 * dq2 + u[0] * c + (m1 + m2) * g * s) /
+            (l * m1 + l * m2 * (1 - c * c));
     check_close(m.rhs<double>(x, u), card);
     check_close(traced(m, x, u), card);
   }
   // Options change the parameters.
   const models::CartPole heavy({2.0, 0.5, 1.0, 9.0});
-  const Eigen::VectorXd x = Eigen::Vector4d(0.1, 0.7, -0.3, 1.2), u = Eigen::VectorXd::Constant(1, 3.0);
+  const Eigen::VectorXd x = Eigen::Vector4d(0.1, 0.7, -0.3, 1.2),
+                        u = Eigen::VectorXd::Constant(1, 3.0);
   const double s = std::sin(0.7), c = std::cos(0.7);
-  CHECK(heavy.rhs<double>(x, u)[2] == Approx((1.0 * 0.5 * s * 1.44 + 3.0 + 0.5 * 9.0 * c * s) / (2.0 + 0.5 * s * s)));
-  // The energy quantity: conserved by the unforced dynamics to first order (dE/dt = u * dq1 = 0 at u = 0).
+  CHECK(heavy.rhs<double>(x, u)[2] ==
+        Approx((1.0 * 0.5 * s * 1.44 + 3.0 + 0.5 * 9.0 * c * s) / (2.0 + 0.5 * s * s)));
+  // The energy quantity: conserved by the unforced dynamics to first order (dE/dt = u * dq1 = 0 at
+  // u = 0).
   sym::VectorX xs = sym::symbols("x", 4), us = sym::symbols("u", 1);
   REQUIRE(m.quantities() == std::vector<std::string>{"energy"});
   CHECK(m.quantity("energy", xs, us).size() == 1);
@@ -113,7 +118,8 @@ TEST_CASE("brachistochrone (B3): variables and dynamics", "[models][brachistochr
   for (int trial = 0; trial < 5; ++trial) {
     const Eigen::VectorXd x = random_vector(rng, 3, 5.0), u = random_vector(rng, 1, 3.0);
     const double g = 9.80665, th = u[0];
-    const Eigen::VectorXd card = Eigen::Vector3d(x[2] * std::sin(th), -x[2] * std::cos(th), g * std::cos(th));
+    const Eigen::VectorXd card =
+        Eigen::Vector3d(x[2] * std::sin(th), -x[2] * std::cos(th), g * std::cos(th));
     check_close(m.rhs<double>(x, u), card);
     check_close(traced(m, x, u), card);
   }
@@ -176,7 +182,8 @@ TEST_CASE("hanging_chain (B4): variables and dynamics", "[models][hanging_chain]
   const Eigen::VectorXd dx = m.rhs<double>(rest, Eigen::Vector3d::Zero());
   CHECK(dx[15 + 2] == Approx(-9.81));
   CHECK(dx[15 + 0] == Approx(0.0).margin(1e-12));
-  CHECK_THROWS_AS(models::HangingChain(models::HangingChain::Params{0, 0.1, 20, 0.2, 9.81}), std::invalid_argument);
+  CHECK_THROWS_AS(models::HangingChain(models::HangingChain::Params{0, 0.1, 20, 0.2, 9.81}),
+                  std::invalid_argument);
 }
 
 TEST_CASE("every classic model loads as a plugin", "[models][plugins]") {
@@ -189,14 +196,16 @@ TEST_CASE("every classic model loads as a plugin", "[models][plugins]") {
     CHECK(model->name() == name);
     CHECK(model->states().size() > 0);
   }
-  auto chain = registry().create<ocp::Model>("model", "hanging_chain", cfg::parse("n: 2", "m.yaml"), "model.options");
+  auto chain = registry().create<ocp::Model>("model", "hanging_chain", cfg::parse("n: 2", "m.yaml"),
+                                             "model.options");
   CHECK(chain->states().size() == 15);
-  auto pole = registry().create<ocp::Model>("model", "cart_pole", cfg::parse("length: 1.0\ngravity: 10", "m.yaml"),
-                                            "model.options");
+  auto pole = registry().create<ocp::Model>(
+      "model", "cart_pole", cfg::parse("length: 1.0\ngravity: 10", "m.yaml"), "model.options");
   const auto* cp = dynamic_cast<const models::CartPole*>(pole.get());
   if (cp) CHECK(cp->params().length == 1.0);  // (RTTI across the plugin boundary is not guaranteed)
   try {
-    (void)registry().create<ocp::Model>("model", "hanging_chain", cfg::parse("\nn: 0", "m.yaml"), "model.options");
+    (void)registry().create<ocp::Model>("model", "hanging_chain", cfg::parse("\nn: 0", "m.yaml"),
+                                        "model.options");
     FAIL("no ConfigError");
   } catch (const cfg::ConfigError& e) {
     CHECK(e.key() == "model.options.n");
@@ -204,7 +213,8 @@ TEST_CASE("every classic model loads as a plugin", "[models][plugins]") {
     CHECK(e.line() == 2);
   }
   try {
-    (void)registry().create<ocp::Model>("model", "cart_pole", cfg::parse("mass: 2", "m.yaml"), "model.options");
+    (void)registry().create<ocp::Model>("model", "cart_pole", cfg::parse("mass: 2", "m.yaml"),
+                                        "model.options");
     FAIL("no ConfigError");
   } catch (const cfg::ConfigError& e) {
     CHECK(e.key() == "model.options.mass");

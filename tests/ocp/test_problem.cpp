@@ -49,7 +49,8 @@ TEST_CASE("Problem: takes the model's variables, adds T for a free horizon") {
   CHECK(p.parameters()[0].name == "T");
   CHECK(p.parameters()[0].lower == 0.5);
   REQUIRE_NOTHROW(p.validate());
-  CHECK_THROWS_WITH(p.model().quantity("energy", {}, {}), Contains("double_integrator") && Contains("energy"));
+  CHECK_THROWS_WITH(p.model().quantity("energy", {}, {}),
+                    Contains("double_integrator") && Contains("energy"));
 }
 
 TEST_CASE("Problem: inconsistent schedule, placement and guess are refused") {

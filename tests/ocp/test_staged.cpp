@@ -44,7 +44,8 @@ TEST_CASE("StagedProblem: sizes, patterns and values") {
   CHECK(f == Approx(fe).epsilon(1e-14));
   std::vector<double> g(n - 1);
   REQUIRE(prob.eval_g(x, g));
-  for (int i = 0; i + 1 < n; ++i) CHECK(g[i] == Approx(x[i] * x[i + 1] + std::sin(x[i])).epsilon(1e-14));
+  for (int i = 0; i + 1 < n; ++i)
+    CHECK(g[i] == Approx(x[i] * x[i + 1] + std::sin(x[i])).epsilon(1e-14));
 
   // Hessian against the closed form.
   std::vector<double> h(prob.hessian_pattern().nnz());
@@ -103,9 +104,11 @@ TEST_CASE("StagedProblem: inconsistent instances are refused") {
   sym::VectorX g(1);
   g << z[0] - z[1];
   int b = prob.add_block("diff", z, sym::VectorX(0), nullptr, g);
-  REQUIRE_THROWS_WITH(prob.add_instance(b, {0}, {}, {0}, {0}), Contains("diff") && Contains("1 variables for 2"));
+  REQUIRE_THROWS_WITH(prob.add_instance(b, {0}, {}, {0}, {0}),
+                      Contains("diff") && Contains("1 variables for 2"));
   REQUIRE_THROWS_WITH(prob.add_instance(b, {0, 7}, {}, {0}, {0}), Contains("out of range"));
-  REQUIRE_THROWS_WITH(prob.add_instance(b, {0, 1}, {}, {1}, {0}), Contains("lower bound > upper bound"));
+  REQUIRE_THROWS_WITH(prob.add_instance(b, {0, 1}, {}, {1}, {0}),
+                      Contains("lower bound > upper bound"));
   double f;
   REQUIRE_THROWS_WITH(prob.eval_f(std::vector<double>(3), f), Contains("before finalize"));
 }

@@ -296,7 +296,8 @@ TEST_CASE("stripped plugins (no static symbol table) are found too", "[plugin]")
   const fs::path lib = extra / "libbelay_test_hello_stripped.so";
   const fs::path norecord = extra / "libbelay_test_norecord_stripped.so";
   fs::copy_file(dir_a / "libbelay_test_hello.so", lib, fs::copy_options::overwrite_existing);
-  fs::copy_file(dir_a / "libbelay_test_norecord.so", norecord, fs::copy_options::overwrite_existing);
+  fs::copy_file(dir_a / "libbelay_test_norecord.so", norecord,
+                fs::copy_options::overwrite_existing);
   const std::string cmd = "strip --strip-all '" + lib.string() + "' '" + norecord.string() + "'";
   if (std::system(cmd.c_str()) != 0) {
     WARN("strip is not available; skipped");

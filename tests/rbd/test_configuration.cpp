@@ -36,7 +36,8 @@ TEST_CASE("integrate: free-flyer exp6 in the local frame", "[rbd][configuration]
   const Eigen::Quaterniond want = r * dq;
   CHECK(q1.tail<4>().isApprox(want.coeffs(), 1e-15));
   CHECK(q1.head<3>().isApprox(q.head<3>(), 1e-15));
-  // Screw motion: constant body twist for unit time = exp6 (check with a fine Euler-on-group integration).
+  // Screw motion: constant body twist for unit time = exp6 (check with a fine Euler-on-group
+  // integration).
   v << 0.4, 0.1, -0.3, 0.7, -0.5, 0.2;
   q1 = integrate<double>(m, q, v);
   Eigen::VectorXd qs = q;
@@ -60,7 +61,8 @@ TEST_CASE("integrate: free-flyer exp6 in the local frame", "[rbd][configuration]
 
 TEST_CASE("difference inverts integrate", "[rbd][configuration]") {
   std::mt19937 rng(31);
-  for (const Model& m : {rbd_test::tree_model(), build_model_from_urdf_file(rbd_test::rope_biped_path())}) {
+  for (const Model& m :
+       {rbd_test::tree_model(), build_model_from_urdf_file(rbd_test::rope_biped_path())}) {
     for (int trial = 0; trial < 10; ++trial) {
       const Eigen::VectorXd q0 = rbd_test::random_q(m, rng);
       const Eigen::VectorXd v = rbd_test::random_v(m, rng, 1.0);  // |w| < pi

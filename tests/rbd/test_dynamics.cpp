@@ -23,8 +23,8 @@ std::vector<Model> generic_models() {
 }
 
 // Forward dynamics through M^{-1}(tau - h).
-Eigen::VectorXd fd(const Model& m, Data<double>& d, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
-                   const Eigen::VectorXd& tau) {
+Eigen::VectorXd fd(const Model& m, Data<double>& d, const Eigen::VectorXd& q,
+                   const Eigen::VectorXd& v, const Eigen::VectorXd& tau) {
   const Eigen::MatrixXd M = crba(m, d, q);
   const Eigen::VectorXd h = nonlinear_effects(m, d, q, v);
   return M.llt().solve(tau - h);
@@ -108,9 +108,11 @@ TEST_CASE("energy is conserved along a free motion (RK4, tau = 0)", "[rbd][dynam
     for (int step = 0; step < 400; ++step) {
       // RK4 with the stages' configuration increments taken from q (integrate), velocities in R^n.
       const Eigen::VectorXd k1v = v, k1a = fd(m, d, q, v, tau);
-      const Eigen::VectorXd q2 = integrate<double>(m, q, (0.5 * dt * k1v).eval()), v2 = v + 0.5 * dt * k1a;
+      const Eigen::VectorXd q2 = integrate<double>(m, q, (0.5 * dt * k1v).eval()),
+                            v2 = v + 0.5 * dt * k1a;
       const Eigen::VectorXd k2v = v2, k2a = fd(m, d, q2, v2, tau);
-      const Eigen::VectorXd q3 = integrate<double>(m, q, (0.5 * dt * k2v).eval()), v3 = v + 0.5 * dt * k2a;
+      const Eigen::VectorXd q3 = integrate<double>(m, q, (0.5 * dt * k2v).eval()),
+                            v3 = v + 0.5 * dt * k2a;
       const Eigen::VectorXd k3v = v3, k3a = fd(m, d, q3, v3, tau);
       const Eigen::VectorXd q4 = integrate<double>(m, q, (dt * k3v).eval()), v4 = v + dt * k3a;
       const Eigen::VectorXd k4v = v4, k4a = fd(m, d, q4, v4, tau);
@@ -153,7 +155,8 @@ TEST_CASE("closed form: single pendulum", "[rbd][dynamics]") {
     const double Mth = Iyy + mass * l * l;
     CHECK(crba(m, d, q)(0, 0) == Approx(Mth).epsilon(1e-14));
     // Bob at R_y(th) (0, 0, -l): height -l cos(th); U = -m g l cos(th), g(th) = m g l sin(th).
-    CHECK(rnea(m, d, q, v, a)[0] == Approx(Mth * a[0] + mass * 9.81 * l * std::sin(th)).epsilon(1e-13));
+    CHECK(rnea(m, d, q, v, a)[0] ==
+          Approx(Mth * a[0] + mass * 9.81 * l * std::sin(th)).epsilon(1e-13));
     CHECK(nonlinear_effects(m, d, q, v)[0] == Approx(mass * 9.81 * l * std::sin(th)).margin(1e-12));
     center_of_mass(m, d, q);
     CHECK(d.com.isApprox(Eigen::Vector3d(-l * std::sin(th), 0, 1 - l * std::cos(th)), 1e-14));
@@ -206,7 +209,8 @@ TEST_CASE("closed form: free-flying rigid body", "[rbd][dynamics]") {
   }
 }
 
-TEST_CASE("fixed joints are merged exactly (a locked prismatic joint gives the same dynamics)", "[rbd][dynamics]") {
+TEST_CASE("fixed joints are merged exactly (a locked prismatic joint gives the same dynamics)",
+          "[rbd][dynamics]") {
   const Model fixed = rbd_test::tree_model(RootJoint::FreeFlyer, "continuous", "fixed");
   const Model moving = rbd_test::tree_model(RootJoint::FreeFlyer, "continuous", "prismatic");
   REQUIRE(moving.nv() == fixed.nv() + 1);
@@ -232,7 +236,8 @@ TEST_CASE("fixed joints are merged exactly (a locked prismatic joint gives the s
     const Eigen::VectorXd tf = rnea(fixed, df, qf, vf, af), tm = rnea(moving, dm, qm, vm, am);
     for (int r = 0; r < fixed.nv(); ++r) {
       CHECK(tf[r] == Approx(tm[map[r]]).margin(1e-12));
-      for (int c = 0; c < fixed.nv(); ++c) CHECK(Mf(r, c) == Approx(Mm(map[r], map[c])).margin(1e-13));
+      for (int c = 0; c < fixed.nv(); ++c)
+        CHECK(Mf(r, c) == Approx(Mm(map[r], map[c])).margin(1e-13));
     }
     // Frames after the fixed joint are at the same place.
     forward_kinematics(fixed, df, qf);

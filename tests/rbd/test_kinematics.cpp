@@ -9,7 +9,8 @@ using rbd_test::max_abs;
 
 namespace {
 
-const ReferenceFrame kAllRf[] = {ReferenceFrame::Local, ReferenceFrame::LocalWorldAligned, ReferenceFrame::World};
+const ReferenceFrame kAllRf[] = {ReferenceFrame::Local, ReferenceFrame::LocalWorldAligned,
+                                 ReferenceFrame::World};
 
 SE3<double> placement_at(const Model& m, Data<double>& d, const Eigen::VectorXd& q, FrameIndex f) {
   forward_kinematics(m, d, q);
@@ -17,8 +18,8 @@ SE3<double> placement_at(const Model& m, Data<double>& d, const Eigen::VectorXd&
 }
 
 // Jacobian of frame f by central differences of its placement along integrate(q, +-eps e_k).
-Matrix6X<double> fd_jacobian(const Model& m, Data<double>& d, const Eigen::VectorXd& q, FrameIndex f,
-                             ReferenceFrame rf) {
+Matrix6X<double> fd_jacobian(const Model& m, Data<double>& d, const Eigen::VectorXd& q,
+                             FrameIndex f, ReferenceFrame rf) {
   const double eps = 1e-6;
   const SE3<double> M0 = placement_at(m, d, q, f);
   Matrix6X<double> J(6, m.nv());
@@ -27,9 +28,10 @@ Matrix6X<double> fd_jacobian(const Model& m, Data<double>& d, const Eigen::Vecto
     e[k] = eps;
     const SE3<double> Mp = placement_at(m, d, integrate<double>(m, q, e), f);
     const SE3<double> Mm = placement_at(m, d, integrate<double>(m, q, (-e).eval()), f);
-    const Eigen::Vector3d dp = (Mp.p - Mm.p) / (2 * eps);                                        // world
-    const Eigen::Vector3d w_local = (rbd_test::log3(M0.R.transpose() * Mp.R) -
-                                     rbd_test::log3(M0.R.transpose() * Mm.R)) / (2 * eps);    // local
+    const Eigen::Vector3d dp = (Mp.p - Mm.p) / (2 * eps);  // world
+    const Eigen::Vector3d w_local =
+        (rbd_test::log3(M0.R.transpose() * Mp.R) - rbd_test::log3(M0.R.transpose() * Mm.R)) /
+        (2 * eps);  // local
     const Eigen::Vector3d w_world = M0.R * w_local;
     switch (rf) {
       case ReferenceFrame::Local:
@@ -87,13 +89,15 @@ TEST_CASE("joint order is depth-first with siblings ordered by joint name", "[rb
   CHECK(fb.total_mass() == Approx(m.total_mass() - 5.0 - 0.4).epsilon(1e-14));
 }
 
-TEST_CASE("forward kinematics at the neutral posture composes the URDF origins", "[rbd][kinematics]") {
+TEST_CASE("forward kinematics at the neutral posture composes the URDF origins",
+          "[rbd][kinematics]") {
   const Model m = rbd_test::tree_model();
   Data<double> d(m);
   forward_kinematics(m, d, neutral(m));
   update_frame_placements(m, d);
   auto rpy = [](double r, double p, double y) {
-    return (Eigen::AngleAxisd(y, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(p, Eigen::Vector3d::UnitY()) *
+    return (Eigen::AngleAxisd(y, Eigen::Vector3d::UnitZ()) *
+            Eigen::AngleAxisd(p, Eigen::Vector3d::UnitY()) *
             Eigen::AngleAxisd(r, Eigen::Vector3d::UnitX()))
         .toRotationMatrix();
   };
@@ -117,7 +121,8 @@ TEST_CASE("forward kinematics at the neutral posture composes the URDF origins",
   CHECK(got2.R.isApprox(want2.R, 1e-14));
 }
 
-TEST_CASE("frame Jacobians match finite differences (LOCAL, LOCAL_WORLD_ALIGNED, WORLD)", "[rbd][kinematics]") {
+TEST_CASE("frame Jacobians match finite differences (LOCAL, LOCAL_WORLD_ALIGNED, WORLD)",
+          "[rbd][kinematics]") {
   std::mt19937 rng(17);
   std::vector<Model> models;
   models.push_back(rbd_test::tree_model());
@@ -140,9 +145,11 @@ TEST_CASE("frame Jacobians match finite differences (LOCAL, LOCAL_WORLD_ALIGNED,
   }
 }
 
-TEST_CASE("frame velocities = J v; classical accelerations match finite differences", "[rbd][kinematics]") {
+TEST_CASE("frame velocities = J v; classical accelerations match finite differences",
+          "[rbd][kinematics]") {
   std::mt19937 rng(23);
-  for (const Model& m : {rbd_test::tree_model(), build_model_from_urdf_file(rbd_test::rope_biped_path())}) {
+  for (const Model& m :
+       {rbd_test::tree_model(), build_model_from_urdf_file(rbd_test::rope_biped_path())}) {
     Data<double> d(m);
     const Eigen::VectorXd q = rbd_test::random_q(m, rng);
     const Eigen::VectorXd v = rbd_test::random_v(m, rng);
@@ -157,8 +164,10 @@ TEST_CASE("frame velocities = J v; classical accelerations match finite differen
         CHECK(max_abs(get_frame_velocity(m, d, f, rf) - J * v) < 1e-12);
       }
       // q(t) = integrate(q, t v + t^2/2 a) is second-order exact for v' = a.
-      const Motion<double> acc = get_frame_classical_acceleration(m, d, f, ReferenceFrame::LocalWorldAligned);
-      const Motion<double> acc_local = get_frame_classical_acceleration(m, d, f, ReferenceFrame::Local);
+      const Motion<double> acc =
+          get_frame_classical_acceleration(m, d, f, ReferenceFrame::LocalWorldAligned);
+      const Motion<double> acc_local =
+          get_frame_classical_acceleration(m, d, f, ReferenceFrame::Local);
       Data<double> d2(m);
       const Eigen::Vector3d pp =
           placement_at(m, d2, integrate<double>(m, q, (h * v + 0.5 * h * h * a).eval()), f).p;
@@ -185,7 +194,8 @@ TEST_CASE("centre of mass and its Jacobian", "[rbd][kinematics]") {
     const Eigen::Vector3d c = center_of_mass(m, d, q);
     CHECK(d.mass == Approx(m.total_mass()).epsilon(1e-14));
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    for (std::size_t i = 1; i < m.njoints(); ++i) sum += d.oMi[i].R * m.joint(i).inertia.h + m.joint(i).inertia.m * d.oMi[i].p;
+    for (std::size_t i = 1; i < m.njoints(); ++i)
+      sum += d.oMi[i].R * m.joint(i).inertia.h + m.joint(i).inertia.m * d.oMi[i].p;
     CHECK(c.isApprox(sum / m.total_mass(), 1e-14));
     const Eigen::MatrixXd Jc = jacobian_center_of_mass(m, d, q);
     CHECK(d.com.isApprox(c, 1e-14));

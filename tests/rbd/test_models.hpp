@@ -12,7 +12,9 @@ namespace rbd_test {
 
 using namespace belay::rbd;
 
-inline std::string rope_biped_path() { return BELAY_ROPE_BIPED_URDF; }
+inline std::string rope_biped_path() {
+  return BELAY_ROPE_BIPED_URDF;
+}
 
 // A branching tree: rpy origins, unnormalised / unaligned / negative axes,
 // inertial origins with rpy, off-diagonal inertias, offset CoMs, fixed joints
@@ -130,16 +132,19 @@ inline std::string tree_urdf_template() {
 }
 
 inline std::string replace_all(std::string s, const std::string& from, const std::string& to) {
-  for (std::size_t pos = s.find(from); pos != std::string::npos; pos = s.find(from, pos + to.size()))
+  for (std::size_t pos = s.find(from); pos != std::string::npos;
+       pos = s.find(from, pos + to.size()))
     s.replace(pos, from.size(), to);
   return s;
 }
 
-inline std::string tree_urdf(const std::string& elbow = "continuous", const std::string& tool = "fixed") {
+inline std::string tree_urdf(const std::string& elbow = "continuous",
+                             const std::string& tool = "fixed") {
   return replace_all(replace_all(tree_urdf_template(), "@ELBOW@", elbow), "@TOOL@", tool);
 }
 
-inline Model tree_model(RootJoint root = RootJoint::FreeFlyer, const std::string& elbow = "continuous",
+inline Model tree_model(RootJoint root = RootJoint::FreeFlyer,
+                        const std::string& elbow = "continuous",
                         const std::string& tool = "fixed") {
   UrdfOptions o;
   o.root = root;
@@ -147,7 +152,9 @@ inline Model tree_model(RootJoint root = RootJoint::FreeFlyer, const std::string
 }
 
 // Random state with moderate velocities / accelerations.
-inline Eigen::VectorXd random_q(const Model& m, std::mt19937& rng) { return random_configuration(m, rng); }
+inline Eigen::VectorXd random_q(const Model& m, std::mt19937& rng) {
+  return random_configuration(m, rng);
+}
 inline Eigen::VectorXd random_v(const Model& m, std::mt19937& rng, double scale = 1.0) {
   std::uniform_real_distribution<double> u(-scale, scale);
   Eigen::VectorXd v(m.nv());
@@ -161,6 +168,8 @@ inline Eigen::Vector3d log3(const Eigen::Matrix3d& R) {
   return aa.angle() * aa.axis();
 }
 
-inline double max_abs(const Eigen::MatrixXd& a) { return a.size() ? a.cwiseAbs().maxCoeff() : 0.0; }
+inline double max_abs(const Eigen::MatrixXd& a) {
+  return a.size() ? a.cwiseAbs().maxCoeff() : 0.0;
+}
 
 }  // namespace rbd_test

@@ -11,7 +11,9 @@ using sym::Expr;
 
 namespace {
 
-std::vector<double> to_std(const Eigen::VectorXd& x) { return std::vector<double>(x.data(), x.data() + x.size()); }
+std::vector<double> to_std(const Eigen::VectorXd& x) {
+  return std::vector<double>(x.data(), x.data() + x.size());
+}
 
 std::vector<Model> models() {
   std::vector<Model> ms;
@@ -34,14 +36,16 @@ TEST_CASE("traced dynamics and kinematics equal the double algorithms", "[rbd][s
   for (const Model& m : models()) {
     INFO(m.name());
     Data<Expr> ds(m);
-    const sym::VectorX q = sym::symbols("q", m.nq()), v = sym::symbols("v", m.nv()), a = sym::symbols("a", m.nv());
+    const sym::VectorX q = sym::symbols("q", m.nq()), v = sym::symbols("v", m.nv()),
+                       a = sym::symbols("a", m.nv());
     const sym::VectorX tau = rnea(m, ds, q, v, a);
     const sym::VectorX h = nonlinear_effects(m, ds, q, v);
     const sym::VectorX g = generalized_gravity(m, ds, q);
     const sym::MatrixX M = crba(m, ds, q);
     const FrameIndex fid = m.frame_id(m.has_frame("rope_anchor") ? "rope_anchor" : "finger");
     const sym::MatrixX J_local = compute_frame_jacobian(m, ds, q, fid, ReferenceFrame::Local);
-    const sym::MatrixX J_lwa = compute_frame_jacobian(m, ds, q, fid, ReferenceFrame::LocalWorldAligned);
+    const sym::MatrixX J_lwa =
+        compute_frame_jacobian(m, ds, q, fid, ReferenceFrame::LocalWorldAligned);
     const sym::MatrixX J_world = compute_frame_jacobian(m, ds, q, fid, ReferenceFrame::World);
     forward_kinematics(m, ds, q);
     const sym::VectorX p = frame_placement(m, ds, fid).p;
@@ -70,7 +74,8 @@ TEST_CASE("traced dynamics and kinematics equal the double algorithms", "[rbd][s
       CHECK(max_diff(out[2], generalized_gravity(m, d, qn)) < 1e-11);
       CHECK(max_diff(out[3], crba(m, d, qn)) < 1e-12);
       CHECK(max_diff(out[4], compute_frame_jacobian(m, d, qn, fid, ReferenceFrame::Local)) < 1e-12);
-      CHECK(max_diff(out[5], compute_frame_jacobian(m, d, qn, fid, ReferenceFrame::LocalWorldAligned)) < 1e-12);
+      CHECK(max_diff(out[5], compute_frame_jacobian(m, d, qn, fid,
+                                                    ReferenceFrame::LocalWorldAligned)) < 1e-12);
       CHECK(max_diff(out[6], compute_frame_jacobian(m, d, qn, fid, ReferenceFrame::World)) < 1e-12);
       forward_kinematics(m, d, qn);
       CHECK(max_diff(out[7], frame_placement(m, d, fid).p) < 1e-12);
@@ -88,7 +93,8 @@ TEST_CASE("constant inputs fold to the double results", "[rbd][sym]") {
                         an = rbd_test::random_v(m, rng);
   Data<Expr> ds(m);
   Data<double> d(m);
-  const sym::VectorX tau = rnea(m, ds, qn.cast<Expr>().eval(), vn.cast<Expr>().eval(), an.cast<Expr>().eval());
+  const sym::VectorX tau =
+      rnea(m, ds, qn.cast<Expr>().eval(), vn.cast<Expr>().eval(), an.cast<Expr>().eval());
   const Eigen::VectorXd taun = rnea(m, d, qn, vn, an);
   for (int k = 0; k < m.nv(); ++k) {
     REQUIRE(tau[k].is_constant());
@@ -98,7 +104,8 @@ TEST_CASE("constant inputs fold to the double results", "[rbd][sym]") {
 
 TEST_CASE("traced integrate / difference, including the small-angle branch", "[rbd][sym]") {
   const Model m = rbd_test::tree_model();
-  const sym::VectorX q = sym::symbols("q", m.nq()), v = sym::symbols("v", m.nv()), q1 = sym::symbols("q1", m.nq());
+  const sym::VectorX q = sym::symbols("q", m.nq()), v = sym::symbols("v", m.nv()),
+                     q1 = sym::symbols("q1", m.nq());
   const sym::VectorX qi = integrate<Expr>(m, q, v);
   const sym::VectorX dq = difference<Expr>(m, q, q1);
   const sym::Function f("lie", {{"q", q}, {"v", v}, {"q1", q1}}, {{"qi", qi}, {"dq", dq}});

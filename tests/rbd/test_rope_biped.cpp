@@ -36,9 +36,9 @@ TEST_CASE("rope biped: sizes, joint order, masses, frames", "[rbd][rope_biped]")
   const Model m = build_model_from_urdf_file(rbd_test::rope_biped_path());
   CHECK(m.nq() == 17);
   CHECK(m.nv() == 16);
-  const std::vector<std::string> expected{"root_joint",  "left_leg_x",  "left_leg_y",  "left_leg_z",
-                                          "right_leg_x", "right_leg_y", "right_leg_z", "rope_ball_x",
-                                          "rope_ball_y", "rope_ball_z", "rope_extension"};
+  const std::vector<std::string> expected{
+      "root_joint",  "left_leg_x",  "left_leg_y",  "left_leg_z",  "right_leg_x",   "right_leg_y",
+      "right_leg_z", "rope_ball_x", "rope_ball_y", "rope_ball_z", "rope_extension"};
   CHECK(m.joint_names() == expected);
   const int q_idx[] = {0, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16};
   const int v_idx[] = {0, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15};
@@ -47,8 +47,9 @@ TEST_CASE("rope biped: sizes, joint order, masses, frames", "[rbd][rope_biped]")
     CHECK(m.joint(k + 1).idx_v == v_idx[k]);
   }
   CHECK(m.total_mass() == Approx(62.0).epsilon(1e-14));
-  for (const char* f : {"base_link", "left_foot", "right_foot", "master_point", "rope_root", "rope_link1",
-                        "rope_link2", "rope_anchor", "master_point_fixed", "rope_lower_fixed", "rope_anchor_fixed"})
+  for (const char* f :
+       {"base_link", "left_foot", "right_foot", "master_point", "rope_root", "rope_link1",
+        "rope_link2", "rope_anchor", "master_point_fixed", "rope_lower_fixed", "rope_anchor_fixed"})
     CHECK(m.has_frame(f));
   CHECK(m.frame(m.frame_id("rope_anchor")).parent_joint == m.joint_id("rope_extension"));
   CHECK(m.frame(m.frame_id("rope_link1")).parent_joint == m.joint_id("rope_ball_z"));
@@ -90,7 +91,8 @@ TEST_CASE("rope biped: spec 2.4 values at the nominal postures", "[rbd][rope_bip
     want[11] = 98.1;
     want[13] = P.ball_y;
     want[15] = P.rope;
-    const double tol[] = {0, 0, 0.5e-2, 0, 0.5e-2, 0, 0, 0, 0.5e-1, 0, 0, 0.5e-1, 0, 0.5e-3, 0, 0.5e-3};
+    const double tol[] = {0,      0, 0.5e-2, 0,      0.5e-2, 0,      0, 0,
+                          0.5e-1, 0, 0,      0.5e-1, 0,      0.5e-3, 0, 0.5e-3};
     for (int k = 0; k < 16; ++k) {
       INFO("entry " << k);
       if (want[k] == 0)

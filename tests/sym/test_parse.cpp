@@ -19,7 +19,8 @@ namespace {
 // Variables a, b, c, q[0..2], x.q1 bound to symbols; evaluates parsed formulas at fixed values.
 struct Env {
   VectorX v = belay::sym::symbols("v", 6);
-  std::map<std::string, int> index{{"a", 0}, {"b", 1}, {"c", 2}, {"q[0]", 3}, {"q[2]", 4}, {"x.q1", 5}};
+  std::map<std::string, int> index{{"a", 0},    {"b", 1},    {"c", 2},
+                                   {"q[0]", 3}, {"q[2]", 4}, {"x.q1", 5}};
   std::vector<double> values{0.7, -1.3, 2.5, 0.4, -0.2, 1.1};
   std::vector<std::string> looked_up;
 
@@ -85,7 +86,8 @@ TEST_CASE("functions", "[parse]") {
   const double a = 0.7, b = -1.3, c = 2.5;
   CHECK(env.eval("sqrt(c)") == Approx(std::sqrt(c)));
   CHECK(env.eval("sin(a) + cos(b) + tan(a)") == Approx(std::sin(a) + std::cos(b) + std::tan(a)));
-  CHECK(env.eval("asin(a) + acos(a) + atan(b)") == Approx(std::asin(a) + std::acos(a) + std::atan(b)));
+  CHECK(env.eval("asin(a) + acos(a) + atan(b)") ==
+        Approx(std::asin(a) + std::acos(a) + std::atan(b)));
   CHECK(env.eval("atan2(b, a)") == Approx(std::atan2(b, a)));
   CHECK(env.eval("exp(a) * log(c)") == Approx(std::exp(a) * std::log(c)));
   CHECK(env.eval("pow(c, a)") == Approx(std::pow(c, a)));
@@ -170,6 +172,8 @@ TEST_CASE("syntax errors say what was expected, where", "[parse]") {
 }
 
 TEST_CASE("a lookup may throw its own errors", "[parse]") {
-  auto lk = [](std::string_view) -> std::optional<Expr> { throw std::out_of_range("'q' is a vector"); };
+  auto lk = [](std::string_view) -> std::optional<Expr> {
+    throw std::out_of_range("'q' is a vector");
+  };
   CHECK_THROWS_AS(belay::sym::parse("q + 1", lk), std::out_of_range);
 }

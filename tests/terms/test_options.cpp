@@ -17,7 +17,9 @@ cfg::Schema at_schema(const std::string& def = "all") {
   s.add(cfg::Option::string_vector("variables"));
   return s;
 }
-Placement at(const std::string& yaml) { return ocp::placement_from(options(yaml, at_schema())); }
+Placement at(const std::string& yaml) {
+  return ocp::placement_from(options(yaml, at_schema()));
+}
 }  // namespace
 
 TEST_CASE("placement: the forms of 'at'", "[options]") {
@@ -43,7 +45,8 @@ TEST_CASE("placement: the forms of 'at'", "[options]") {
   CHECK(k.first == 4);
   CHECK(k.last == 4);
   CHECK(r.resolve(10, {}) == std::vector<int>{2, 3, 4, 5, 6, 7, 8});
-  for (const auto* text : {"all", "initial", "final", "intervals", "action:a", "action:a:no_final"}) {
+  for (const auto* text :
+       {"all", "initial", "final", "intervals", "action:a", "action:a:no_final"}) {
     Placement p = at(std::string("at: \"") + text + "\"");
     CHECK(ocp::placement_text(p) == text);
   }
@@ -51,8 +54,8 @@ TEST_CASE("placement: the forms of 'at'", "[options]") {
 }
 
 TEST_CASE("placement: errors are located at the key", "[options]") {
-  for (const auto* bad : {"at: everywhere", "at: [1, 2, 3]", "at: [a, 2]", "at: [5, 2]", "at: {x: 1}",
-                          "at: \"action:\"", "at: \"action:a:b\""}) {
+  for (const auto* bad : {"at: everywhere", "at: [1, 2, 3]", "at: [a, 2]", "at: [5, 2]",
+                          "at: {x: 1}", "at: \"action:\"", "at: \"action:a:b\""}) {
     INFO(bad);
     auto e = config_error([&] { (void)at(std::string("variables: [x]\n") + bad); });
     CHECK(e.file() == "terms.yaml");
@@ -81,20 +84,24 @@ TEST_CASE("numbers: a number or a list", "[options]") {
   CHECK_FALSE(ocp::numbers_from(options("{}", at_schema()), "lower"));
   const auto o = options("lower: [1, 2]", at_schema());
   CHECK(ocp::numbers_from(o, "lower")->sized(2, o, "lower", "") == std::vector<double>{1, 2});
-  auto e = config_error([&] { (void)ocp::numbers_from(o, "lower")->sized(3, o, "lower", "3 things"); });
+  auto e =
+      config_error([&] { (void)ocp::numbers_from(o, "lower")->sized(3, o, "lower", "3 things"); });
   CHECK(e.key() == "terms[0].options.lower");
   CHECK(e.message().find("wrong size") != std::string::npos);
-  auto bad = config_error([&] { (void)ocp::numbers_from(options("lower: [1, x]", at_schema()), "lower"); });
+  auto bad = config_error(
+      [&] { (void)ocp::numbers_from(options("lower: [1, x]", at_schema()), "lower"); });
   CHECK(bad.key() == "terms[0].options.lower[1]");
   CHECK(bad.line() == 1);
-  auto quoted = config_error([&] { (void)ocp::numbers_from(options("lower: '3'", at_schema()), "lower"); });
+  auto quoted =
+      config_error([&] { (void)ocp::numbers_from(options("lower: '3'", at_schema()), "lower"); });
   CHECK(quoted.key() == "terms[0].options.lower");
 }
 
 TEST_CASE("variables: names, vector bases and unknown names", "[options]") {
   Fixture fx;
   const auto o = options("\nvariables: [q2, v, \"w[1]\", T, dt]", at_schema());
-  const auto vars = ocp::resolve_variables(o.get<std::vector<std::string>>("variables"), fx.stage(), o, "variables");
+  const auto vars = ocp::resolve_variables(o.get<std::vector<std::string>>("variables"), fx.stage(),
+                                           o, "variables");
   REQUIRE(vars.size() == 7);
   using K = ocp::StageVariable::Kind;
   CHECK((vars[0].kind == K::state && vars[0].index == 1 && vars[0].name == "q2"));
@@ -109,8 +116,10 @@ TEST_CASE("variables: names, vector bases and unknown names", "[options]") {
   CHECK_THROWS_AS(ocp::stage_value(fx.stage(false), vars[4]), std::out_of_range);
 
   const auto bad = options("\nvariables: [q1, foo]", at_schema());
-  auto e = config_error(
-      [&] { (void)ocp::resolve_variables(bad.get<std::vector<std::string>>("variables"), fx.stage(), bad, "variables"); });
+  auto e = config_error([&] {
+    (void)ocp::resolve_variables(bad.get<std::vector<std::string>>("variables"), fx.stage(), bad,
+                                 "variables");
+  });
   CHECK(e.key() == "terms[0].options.variables");
   CHECK(e.file() == "terms.yaml");
   CHECK(e.line() == 2);
@@ -119,9 +128,12 @@ TEST_CASE("variables: names, vector bases and unknown names", "[options]") {
 
   // A kind that is not allowed.
   auto k = config_error([&] {
-    (void)ocp::resolve_variables({"u"}, fx.stage(), bad, "variables", {.states = true, .controls = false});
+    (void)ocp::resolve_variables({"u"}, fx.stage(), bad, "variables",
+                                 {.states = true, .controls = false});
   });
   CHECK(k.message().find("cannot be used here") != std::string::npos);
-  auto dup = config_error([&] { (void)ocp::resolve_variables({"v", "v[1]"}, fx.stage(), bad, "variables"); });
+  auto dup = config_error([&] {
+    (void)ocp::resolve_variables({"v", "v[1]"}, fx.stage(), bad, "variables");
+  });
   CHECK(dup.message().find("twice") != std::string::npos);
 }

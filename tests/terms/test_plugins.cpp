@@ -40,7 +40,8 @@ TEST_CASE("every generic term loads as a plugin and builds", "[terms][plugins]")
     CHECK(info.kind == "term");
     CHECK(info.interface == std::string(ocp::Term::plugin_interface));
     CHECK_FALSE(info.schema.empty());
-    auto term = registry().create<ocp::Term>("term", name, cfg::parse(yaml, "p.yaml"), "terms[0].options");
+    auto term =
+        registry().create<ocp::Term>("term", name, cfg::parse(yaml, "p.yaml"), "terms[0].options");
     REQUIRE(term);
     CHECK(term->family() == name);
     const bool with_controls = term->needs_controls() || name == "regularization";
@@ -51,14 +52,16 @@ TEST_CASE("every generic term loads as a plugin and builds", "[terms][plugins]")
 
 TEST_CASE("plugin option errors carry the key path and the file", "[terms][plugins]") {
   auto e = config_error([&] {
-    (void)registry().create<ocp::Term>("term", "tracking", cfg::parse("variables: [q1]\nreference: 0\nwieght: 2", "p.yaml"),
-                                       "terms[3].options");
+    (void)registry().create<ocp::Term>(
+        "term", "tracking", cfg::parse("variables: [q1]\nreference: 0\nwieght: 2", "p.yaml"),
+        "terms[3].options");
   });
   CHECK(e.key() == "terms[3].options.wieght");
   CHECK(e.file() == "p.yaml");
   CHECK(e.line() == 3);
   Fixture fx;
-  auto term = registry().create<ocp::Term>("term", "expression", cfg::parse("\ncost: q1 + foo", "p.yaml"), "terms[1].options");
+  auto term = registry().create<ocp::Term>(
+      "term", "expression", cfg::parse("\ncost: q1 + foo", "p.yaml"), "terms[1].options");
   auto u = config_error([&] { (void)term->build(fx.stage()); });
   CHECK(u.key() == "terms[1].options.cost");
   CHECK(u.line() == 2);

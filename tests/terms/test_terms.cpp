@@ -17,7 +17,8 @@ using ocp::Placement;
 
 TEST_CASE("bounds: boxes per variable, vector bases, broadcast", "[terms][bounds]") {
   Fixture fx;
-  terms::Bounds b(options("variables: [q1, u]\nlower: -2\nupper: [2, 20]", terms::Bounds::schema()));
+  terms::Bounds b(
+      options("variables: [q1, u]\nlower: -2\nupper: [2, 20]", terms::Bounds::schema()));
   CHECK(b.family() == "bounds");
   CHECK(b.placement().where == Placement::Where::all);
   CHECK_FALSE(b.needs_controls());
@@ -68,9 +69,11 @@ TEST_CASE("bounds: option errors", "[terms][bounds]") {
   CHECK(size.message().find("wrong size") != std::string::npos);
   CHECK(size.message().find("3 components") != std::string::npos);
 
-  auto mismatch = config_error([&] { terms::Bounds b(options("variables: [q1, q2]\nlower: [0, 1, 2]", schema)); });
+  auto mismatch = config_error(
+      [&] { terms::Bounds b(options("variables: [q1, q2]\nlower: [0, 1, 2]", schema)); });
   CHECK(mismatch.key() == "terms[0].options.lower");
-  auto crossed = config_error([&] { terms::Bounds b(options("variables: [q1]\nlower: 1\nupper: 0", schema)); });
+  auto crossed = config_error(
+      [&] { terms::Bounds b(options("variables: [q1]\nlower: 1\nupper: 0", schema)); });
   CHECK(crossed.message().find("lower bound") != std::string::npos);
   auto none = config_error([&] { terms::Bounds b(options("variables: [q1]", schema)); });
   CHECK(none.message().find("lower") != std::string::npos);
@@ -104,7 +107,8 @@ TEST_CASE("initial_state and final_state: equality rows", "[terms][state]") {
   CHECK(fg[0] == Approx(fx.xv[1] - 3.14));
   CHECK(fg[3] == Approx(fx.xv[4]));
 
-  terms::FinalState named(options("variables: [v]\nvalues: [7, 8, 9]", terms::FinalState::schema()));
+  terms::FinalState named(
+      options("variables: [v]\nvalues: [7, 8, 9]", terms::FinalState::schema()));
   const auto no = named.build(fx.stage(false));
   REQUIRE(no.rows.g.size() == 3);
   CHECK(fx.eval(no.rows.g)[1] == Approx(fx.xv[3] - 8));
@@ -115,7 +119,8 @@ TEST_CASE("initial_state and final_state: equality rows", "[terms][state]") {
 
 TEST_CASE("initial_state: box mode", "[terms][state]") {
   Fixture fx;
-  terms::InitialState s(options("mode: box\nvalues: {q1: 0, q2: 1.5}", terms::InitialState::schema()));
+  terms::InitialState s(
+      options("mode: box\nvalues: {q1: 0, q2: 1.5}", terms::InitialState::schema()));
   const auto boxes = s.boxes();
   REQUIRE(boxes.size() == 2);
   CHECK(boxes[1].variable == "q2");
@@ -123,7 +128,8 @@ TEST_CASE("initial_state: box mode", "[terms][state]") {
   CHECK(boxes[1].upper == 1.5);
   const auto out = s.build(fx.stage());
   CHECK(out.rows.g.size() == 0);
-  terms::InitialState v(options("mode: box\nvariables: [v]\nvalues: [1, 2, 3]", terms::InitialState::schema()));
+  terms::InitialState v(
+      options("mode: box\nvariables: [v]\nvalues: [1, 2, 3]", terms::InitialState::schema()));
   REQUIRE(v.boxes().size() == 3);
   CHECK(v.boxes()[1].variable == "v[1]");
 }
@@ -150,17 +156,20 @@ TEST_CASE("initial_state: option errors", "[terms][state]") {
     (void)s.build(fx.stage());
   });
   CHECK(control.message().find("unknown state 'u'") != std::string::npos);
-  auto box = config_error([&] { terms::InitialState s(options("mode: box\nvalues: [0, 0, 0, 0, 0]", schema)); });
+  auto box = config_error(
+      [&] { terms::InitialState s(options("mode: box\nvalues: [0, 0, 0, 0, 0]", schema)); });
   CHECK(box.key() == "terms[0].options.mode");
   auto bad = config_error([&] { terms::InitialState s(options("values: {q1: zero}", schema)); });
   CHECK(bad.key() == "terms[0].options.values.q1");
-  auto mode = config_error([&] { terms::InitialState s(options("values: 0\nmode: soft", schema)); });
+  auto mode =
+      config_error([&] { terms::InitialState s(options("values: 0\nmode: soft", schema)); });
   CHECK(mode.key() == "terms[0].options.mode");
 }
 
 TEST_CASE("tracking: constant and vector references", "[terms][tracking]") {
   Fixture fx;
-  terms::Tracking t(options("variables: [q1, v]\nreference: [1, 2, 3, 4]\nweight: [1, 2, 3, 4]", terms::Tracking::schema()));
+  terms::Tracking t(options("variables: [q1, v]\nreference: [1, 2, 3, 4]\nweight: [1, 2, 3, 4]",
+                            terms::Tracking::schema()));
   CHECK(t.family() == "tracking");
   CHECK(t.placement().where == Placement::Where::all);
   CHECK_FALSE(t.needs_controls());
@@ -169,17 +178,20 @@ TEST_CASE("tracking: constant and vector references", "[terms][tracking]") {
   REQUIRE(out.has_cost);
   CHECK_FALSE(out.has_running_cost);
   const auto& x = fx.xv;
-  const double expected =
-      1 * std::pow(x[0] - 1, 2) + 2 * std::pow(x[2] - 2, 2) + 3 * std::pow(x[3] - 3, 2) + 4 * std::pow(x[4] - 4, 2);
+  const double expected = 1 * std::pow(x[0] - 1, 2) + 2 * std::pow(x[2] - 2, 2) +
+                          3 * std::pow(x[3] - 3, 2) + 4 * std::pow(x[4] - 4, 2);
   CHECK(fx.eval(out.cost) == Approx(expected));
 
-  terms::Tracking d(options("variables: [u, q2]\nreference: 0.5\nweight: 3\nscale_by_dt: true", terms::Tracking::schema()));
+  terms::Tracking d(options("variables: [u, q2]\nreference: 0.5\nweight: 3\nscale_by_dt: true",
+                            terms::Tracking::schema()));
   CHECK(d.needs_controls());
   const auto od = d.build(fx.stage());
-  CHECK(fx.eval(od.cost) == Approx(3 * fx.dtv * (std::pow(fx.uv[0] - 0.5, 2) + std::pow(x[1] - 0.5, 2))));
+  CHECK(fx.eval(od.cost) ==
+        Approx(3 * fx.dtv * (std::pow(fx.uv[0] - 0.5, 2) + std::pow(x[1] - 0.5, 2))));
   CHECK_FALSE(d.build(fx.stage(false)).has_cost);
 
-  terms::Tracking r(options("variables: [w]\nreference: [1, -1]\nrunning: true", terms::Tracking::schema()));
+  terms::Tracking r(
+      options("variables: [w]\nreference: [1, -1]\nrunning: true", terms::Tracking::schema()));
   CHECK(r.needs_controls());
   const auto orr = r.build(fx.stage());
   CHECK_FALSE(orr.has_cost);
@@ -193,7 +205,8 @@ TEST_CASE("tracking: constant and vector references", "[terms][tracking]") {
 
 TEST_CASE("tracking: per-node references are stage parameters", "[terms][tracking]") {
   Fixture fx(2);
-  terms::Tracking t(options("variables: [q1, q2]\nreference: [[0, 1], [2, 3], [4, 5]]", terms::Tracking::schema()));
+  terms::Tracking t(options("variables: [q1, q2]\nreference: [[0, 1], [2, 3], [4, 5]]",
+                            terms::Tracking::schema()));
   CHECK(t.n_stage_params() == 2);
   std::vector<double> row(2);
   t.stage_params(1, row);
@@ -206,12 +219,15 @@ TEST_CASE("tracking: per-node references are stage parameters", "[terms][trackin
   CHECK(fx.eval(out.cost) ==
         Approx(std::pow(fx.xv[0] - fx.paramv[0], 2) + std::pow(fx.xv[1] - fx.paramv[1], 2)));
 
-  auto rows = config_error(
-      [&] { terms::Tracking b(options("variables: [q1]\nreference:\n  - [0, 1]\n  - [2]", terms::Tracking::schema())); });
+  auto rows = config_error([&] {
+    terms::Tracking b(
+        options("variables: [q1]\nreference:\n  - [0, 1]\n  - [2]", terms::Tracking::schema()));
+  });
   CHECK(rows.key() == "terms[0].options.reference[1]");
   CHECK(rows.line() == 4);
   auto width = config_error([&] {
-    terms::Tracking b(options("variables: [q1]\nreference: [[0, 1], [2, 3]]", terms::Tracking::schema()));
+    terms::Tracking b(
+        options("variables: [q1]\nreference: [[0, 1], [2, 3]]", terms::Tracking::schema()));
     (void)b.build(fx.stage());
   });
   CHECK(width.key() == "terms[0].options.reference");
@@ -239,7 +255,10 @@ TEST_CASE("tracking: option errors", "[terms][tracking]") {
   });
   CHECK(unknown.key() == "terms[0].options.variables");
   CHECK(unknown.message().find("'q3'") != std::string::npos);
-  auto both = config_error([&] { terms::Tracking t(options("variables: [u]\nreference: 0\nrunning: true\nscale_by_dt: true", schema)); });
+  auto both = config_error([&] {
+    terms::Tracking t(
+        options("variables: [u]\nreference: 0\nrunning: true\nscale_by_dt: true", schema));
+  });
   CHECK(both.key() == "terms[0].options.scale_by_dt");
   auto no_ref = config_error([&] { terms::Tracking t(options("variables: [u]", schema)); });
   CHECK(no_ref.key() == "terms[0].options.reference");
@@ -247,18 +266,21 @@ TEST_CASE("tracking: option errors", "[terms][tracking]") {
 
 TEST_CASE("regularization", "[terms][regularization]") {
   Fixture fx;
-  terms::Regularization r(options("variables: [u, w]\nweight: 0.5\nscale_by_dt: true", terms::Regularization::schema()));
+  terms::Regularization r(options("variables: [u, w]\nweight: 0.5\nscale_by_dt: true",
+                                  terms::Regularization::schema()));
   CHECK(r.family() == "regularization");
   CHECK(r.placement().where == Placement::Where::intervals);
   CHECK(r.needs_controls());
   const auto out = r.build(fx.stage());
   const auto& u = fx.uv;
   CHECK(fx.eval(out.cost) == Approx(0.5 * fx.dtv * (u[0] * u[0] + u[1] * u[1] + u[2] * u[2])));
-  terms::Regularization s(options("variables: [v]\nweight: [1, 2, 3]\nat: all\nfamily: damping", terms::Regularization::schema()));
+  terms::Regularization s(options("variables: [v]\nweight: [1, 2, 3]\nat: all\nfamily: damping",
+                                  terms::Regularization::schema()));
   CHECK(s.family() == "damping");
   CHECK_FALSE(s.needs_controls());
   const auto& x = fx.xv;
-  CHECK(fx.eval(s.build(fx.stage(false)).cost) == Approx(x[2] * x[2] + 2 * x[3] * x[3] + 3 * x[4] * x[4]));
+  CHECK(fx.eval(s.build(fx.stage(false)).cost) ==
+        Approx(x[2] * x[2] + 2 * x[3] * x[3] + 3 * x[4] * x[4]));
   auto unknown = config_error([&] {
     terms::Regularization t(options("variables: [torque]", terms::Regularization::schema()));
     (void)t.build(fx.stage());
@@ -285,13 +307,15 @@ TEST_CASE("min_time", "[terms][min_time]") {
   auto no_T = config_error([&] { (void)t.build(fixed.stage()); });
   CHECK(no_T.key() == "terms[0].options.mode");
   CHECK(no_T.message().find("free horizon") != std::string::npos);
-  auto many = config_error([&] { terms::MinTime m(options("mode: T\nat: all", terms::MinTime::schema())); });
+  auto many = config_error(
+      [&] { terms::MinTime m(options("mode: T\nat: all", terms::MinTime::schema())); });
   CHECK(many.key() == "terms[0].options.at");
 }
 
 TEST_CASE("expression: costs", "[terms][expression]") {
   Fixture fx;
-  terms::Expression e(options("cost: \"sin(q1) * v[1]^2 + 1e-3 * u\"\nweight: 2", terms::Expression::schema()));
+  terms::Expression e(
+      options("cost: \"sin(q1) * v[1]^2 + 1e-3 * u\"\nweight: 2", terms::Expression::schema()));
   CHECK(e.family() == "expression");
   CHECK_FALSE(e.needs_controls());
   CHECK(e.names() == std::vector<std::string>{"q1", "v[1]", "u"});
@@ -302,7 +326,8 @@ TEST_CASE("expression: costs", "[terms][expression]") {
   CHECK_FALSE(e.build(fx.stage(false)).has_cost);  // reads a control
 
   terms::Expression s(options("cost: q1^2 + pi * T", terms::Expression::schema()));
-  CHECK(fx.eval(s.build(fx.stage(false)).cost) == Approx(x[0] * x[0] + std::numbers::pi * fx.pv[0]));
+  CHECK(fx.eval(s.build(fx.stage(false)).cost) ==
+        Approx(x[0] * x[0] + std::numbers::pi * fx.pv[0]));
 
   terms::Expression r(options("cost: q1^2 + w[0]^2\nrunning: true", terms::Expression::schema()));
   CHECK(r.needs_controls());
@@ -318,7 +343,8 @@ TEST_CASE("expression: costs", "[terms][expression]") {
 TEST_CASE("expression: constraints", "[terms][expression]") {
   Fixture fx;
   const auto& x = fx.xv;
-  terms::Expression b(options("constraint: q1 * q2\nlower: -1\nupper: 2", terms::Expression::schema()));
+  terms::Expression b(
+      options("constraint: q1 * q2\nlower: -1\nupper: 2", terms::Expression::schema()));
   const auto out = b.build(fx.stage(false));
   REQUIRE(out.rows.g.size() == 1);
   CHECK(fx.eval(out.rows.g)[0] == Approx(x[0] * x[1]));
@@ -346,7 +372,8 @@ TEST_CASE("expression: constraints", "[terms][expression]") {
   CHECK(eqs.build(fx.stage()).rows.lower == std::vector<double>{1});
 }
 
-TEST_CASE("expression: errors name the variable, the key, the file and line", "[terms][expression]") {
+TEST_CASE("expression: errors name the variable, the key, the file and line",
+          "[terms][expression]") {
   Fixture fx;
   auto schema = terms::Expression::schema();
   auto unknown = config_error([&] {
@@ -360,7 +387,8 @@ TEST_CASE("expression: errors name the variable, the key, the file and line", "[
   CHECK(unknown.message().find("q1, q2") != std::string::npos);
   CHECK(std::string(unknown.what()).find("terms.yaml:2") != std::string::npos);
 
-  auto syntax = config_error([&] { terms::Expression e(options("constraint: q1 +\nupper: 0", schema)); });
+  auto syntax =
+      config_error([&] { terms::Expression e(options("constraint: q1 +\nupper: 0", schema)); });
   CHECK(syntax.key() == "terms[0].options.constraint");
   CHECK(syntax.message().find("column") != std::string::npos);
   auto vector = config_error([&] {
@@ -370,11 +398,14 @@ TEST_CASE("expression: errors name the variable, the key, the file and line", "[
   CHECK(vector.message().find("is a vector") != std::string::npos);
   auto none = config_error([&] { terms::Expression e(options("weight: 1", schema)); });
   CHECK(none.key() == "terms[0].options.cost");
-  auto both = config_error([&] { terms::Expression e(options("cost: q1\nconstraint: q2\nupper: 0", schema)); });
+  auto both = config_error(
+      [&] { terms::Expression e(options("cost: q1\nconstraint: q2\nupper: 0", schema)); });
   CHECK(both.key() == "terms[0].options.constraint");
-  auto no_bounds = config_error([&] { terms::Expression e(options("constraint: q1 * q2", schema)); });
+  auto no_bounds =
+      config_error([&] { terms::Expression e(options("constraint: q1 * q2", schema)); });
   CHECK(no_bounds.message().find("lower") != std::string::npos);
-  auto bounds_on_cost = config_error([&] { terms::Expression e(options("cost: q1\nupper: 1", schema)); });
+  auto bounds_on_cost =
+      config_error([&] { terms::Expression e(options("cost: q1\nupper: 1", schema)); });
   CHECK(bounds_on_cost.key() == "terms[0].options.upper");
 }
 

@@ -20,7 +20,9 @@ VectorX rhs(const VectorX& x, const VectorX& u) {
   using sym::sin;
   return vec({x[1], -sin(x[0]) + u[0] * x[1]});
 }
-Eigen::Vector2d rhs_d(const Eigen::Vector2d& x, double u) { return {x[1], -std::sin(x[0]) + u * x[1]}; }
+Eigen::Vector2d rhs_d(const Eigen::Vector2d& x, double u) {
+  return {x[1], -std::sin(x[0]) + u * x[1]};
+}
 
 Eigen::Vector2d rk4_d(Eigen::Vector2d x, double u, double h) {
   const Eigen::Vector2d k1 = rhs_d(x, u);
@@ -31,7 +33,8 @@ Eigen::Vector2d rk4_d(Eigen::Vector2d x, double u, double h) {
 }
 
 // The step as a compiled Function of (x, u, h), evaluated at a point.
-std::vector<double> eval_step(const ocp::Integrator& integ, const std::vector<double>& x0, double u0, double h0) {
+std::vector<double> eval_step(const ocp::Integrator& integ, const std::vector<double>& x0,
+                              double u0, double h0) {
   const VectorX x = sym::symbols("x", 2), u = sym::symbols("u", 1);
   const Expr h = Expr::symbol("h");
   const VectorX xn = integ.step(rhs, x, u, h);
@@ -66,7 +69,8 @@ TEST_CASE("RK4 on x' = x is the 4th-order Taylor polynomial", "[integrator]") {
   const VectorX xn = rk4.step([](const VectorX& y, const VectorX&) { return y; }, x, u, h);
   sym::Function f("step", {{"x", x}, {"h", h}}, {{"xn", xn}});
   const double hv = 0.2;
-  CHECK(f({{1.5}, {hv}})[0][0] == Approx(1.5 * (1 + hv + hv * hv / 2 + hv * hv * hv / 6 + hv * hv * hv * hv / 24)));
+  CHECK(f({{1.5}, {hv}})[0][0] ==
+        Approx(1.5 * (1 + hv + hv * hv / 2 + hv * hv * hv / 6 + hv * hv * hv * hv / 24)));
 }
 
 TEST_CASE("Euler with substeps equals the hand-written loop", "[integrator]") {
@@ -87,7 +91,8 @@ TEST_CASE("integrators keep exact second derivatives", "[integrator]") {
   const integrators::Euler euler;
   const VectorX x = sym::symbols("x", 1);
   const Expr h = Expr::symbol("h");
-  const VectorX xn = euler.step([](const VectorX& y, const VectorX&) { return vec({y[0] * y[0]}); }, x, VectorX(0), h);
+  const VectorX xn = euler.step([](const VectorX& y, const VectorX&) { return vec({y[0] * y[0]}); },
+                                x, VectorX(0), h);
   VectorX z(2);
   z << x[0], h;
   sym::Function f("step", {{"z", z}}, {{"xn", xn}});
@@ -105,5 +110,6 @@ TEST_CASE("integrators refuse bad substeps and inconsistent right-hand sides", "
   const VectorX x = sym::symbols("x", 2);
   auto bad = [](const VectorX&, const VectorX&) { return vec({Expr(1.0)}); };
   CHECK_THROWS_AS(integrators::Rk4().step(bad, x, VectorX(0), Expr(0.1)), std::invalid_argument);
-  CHECK_THROWS_AS(integrators::Euler().step(ocp::Ode{}, x, VectorX(0), Expr(0.1)), std::invalid_argument);
+  CHECK_THROWS_AS(integrators::Euler().step(ocp::Ode{}, x, VectorX(0), Expr(0.1)),
+                  std::invalid_argument);
 }

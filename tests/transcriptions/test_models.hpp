@@ -103,9 +103,10 @@ class CartPole final : public ocp::Model {
     using sym::sin;
     const double m1 = 1.0, m2 = 0.3, l = 0.5, g = 9.81;
     const Expr s = sin(x[1]), c = cos(x[1]);
-    const Expr ddq1 = (l * m2 * s * x[3] * x[3] + u[0] + m2 * g * c * s) / (m1 + m2 * (1.0 - c * c));
-    const Expr ddq2 =
-        -(l * m2 * c * s * x[3] * x[3] + u[0] * c + (m1 + m2) * g * s) / (l * m1 + l * m2 * (1.0 - c * c));
+    const Expr ddq1 =
+        (l * m2 * s * x[3] * x[3] + u[0] + m2 * g * c * s) / (m1 + m2 * (1.0 - c * c));
+    const Expr ddq2 = -(l * m2 * c * s * x[3] * x[3] + u[0] * c + (m1 + m2) * g * s) /
+                      (l * m1 + l * m2 * (1.0 - c * c));
     return vec({x[2], x[3], ddq1, ddq2});
   }
 };
@@ -191,7 +192,8 @@ inline ocp::TermOutput running_output(const Expr& L) {
   out.running_cost = L;
   return out;
 }
-inline ocp::TermOutput rows_output(const VectorX& g, std::vector<double> lower, std::vector<double> upper) {
+inline ocp::TermOutput rows_output(const VectorX& g, std::vector<double> lower,
+                                   std::vector<double> upper) {
   ocp::TermOutput out;
   out.rows.g = g;
   out.rows.lower = std::move(lower);
@@ -205,8 +207,8 @@ inline std::shared_ptr<FnTerm> fix(std::string family, ocp::Placement where,
   std::vector<ocp::Box> boxes;
   for (const auto& [name, v] : values) boxes.push_back({name, v, v});
   return std::make_shared<FnTerm>(
-      std::move(family), std::move(where), [](const ocp::Stage&) { return ocp::TermOutput{}; }, false,
-      std::move(boxes));
+      std::move(family), std::move(where), [](const ocp::Stage&) { return ocp::TermOutput{}; },
+      false, std::move(boxes));
 }
 
 // B1 as a Problem (N intervals, T = 2).
@@ -216,7 +218,8 @@ inline ocp::Problem cart_pole_problem(int N) {
   h.intervals = N;
   h.T = 2.0;
   pb.set_horizon(h);
-  pb.add_term(fix("initial_state", ocp::Placement::initial(), {{"q1", 0}, {"q2", 0}, {"dq1", 0}, {"dq2", 0}}));
+  pb.add_term(fix("initial_state", ocp::Placement::initial(),
+                  {{"q1", 0}, {"q2", 0}, {"dq1", 0}, {"dq2", 0}}));
   pb.add_term(fix("final_state", ocp::Placement::final_node(),
                   {{"q1", 1}, {"q2", std::numbers::pi}, {"dq1", 0}, {"dq2", 0}}));
   pb.add_term(std::make_shared<FnTerm>(
@@ -245,8 +248,9 @@ inline ocp::Problem brachistochrone_problem(int N) {
   pb.set_horizon(h);
   pb.add_term(fix("initial_state", ocp::Placement::initial(), {{"x", 0}, {"y", 10}, {"v", 0}}));
   pb.add_term(fix("final_state", ocp::Placement::final_node(), {{"x", 10}, {"y", 5}}));
-  pb.add_term(std::make_shared<FnTerm>("time", ocp::Placement::final_node(),
-                                       [](const ocp::Stage& s) { return cost_output(s.variable("T")); }));
+  pb.add_term(
+      std::make_shared<FnTerm>("time", ocp::Placement::final_node(),
+                               [](const ocp::Stage& s) { return cost_output(s.variable("T")); }));
   ocp::Guess g;
   for (int k = 0; k <= N; ++k) {
     const double a = static_cast<double>(k) / N;

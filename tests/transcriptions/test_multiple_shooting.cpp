@@ -20,8 +20,8 @@ using transcriptions::MultipleShootingLayout;
 
 namespace {
 
-std::unique_ptr<MultipleShootingDiscretization> transcribe(const ocp::Problem& pb,
-                                                           std::shared_ptr<const ocp::Integrator> integ) {
+std::unique_ptr<MultipleShootingDiscretization> transcribe(
+    const ocp::Problem& pb, std::shared_ptr<const ocp::Integrator> integ) {
   auto d = MultipleShooting().transcribe(pb, std::move(integ));
   auto* ms = dynamic_cast<MultipleShootingDiscretization*>(d.get());
   REQUIRE(ms != nullptr);
@@ -29,8 +29,12 @@ std::unique_ptr<MultipleShootingDiscretization> transcribe(const ocp::Problem& p
   return std::unique_ptr<MultipleShootingDiscretization>(ms);
 }
 
-std::shared_ptr<const ocp::Integrator> rk4(int n = 1) { return std::make_shared<integrators::Rk4>(n); }
-std::shared_ptr<const ocp::Integrator> euler(int n = 1) { return std::make_shared<integrators::Euler>(n); }
+std::shared_ptr<const ocp::Integrator> rk4(int n = 1) {
+  return std::make_shared<integrators::Rk4>(n);
+}
+std::shared_ptr<const ocp::Integrator> euler(int n = 1) {
+  return std::make_shared<integrators::Euler>(n);
+}
 
 // Index of entry (r, c) in a pattern, or -1.
 int find(const nlp::Pattern& p, int r, int c) {
@@ -64,19 +68,21 @@ ocp::Horizon fixed_horizon(int N, double T) {
 ocp::Problem double_integrator_problem(const ocp::Horizon& h) {
   ocp::Problem pb(std::make_shared<DoubleIntegrator>());
   pb.set_horizon(h);
-  pb.add_term(std::make_shared<FnTerm>("initial", ocp::Placement::initial(), [](const ocp::Stage& s) {
-    return rows_output(vec({s.x[0] - 1.0, s.x[1]}), {0, 0}, {0, 0});
-  }));
+  pb.add_term(
+      std::make_shared<FnTerm>("initial", ocp::Placement::initial(), [](const ocp::Stage& s) {
+        return rows_output(vec({s.x[0] - 1.0, s.x[1]}), {0, 0}, {0, 0});
+      }));
   pb.add_term(std::make_shared<FnTerm>(
-      "effort", ocp::Placement::intervals(), [](const ocp::Stage& s) { return cost_output(s.dt * s.u[0] * s.u[0]); },
-      true));
-  pb.add_term(std::make_shared<FnTerm>("final", ocp::Placement::final_node(), [](const ocp::Stage& s) {
-    return cost_output(s.x[0] * s.x[0] + s.x[1] * s.x[1]);
-  }));
+      "effort", ocp::Placement::intervals(),
+      [](const ocp::Stage& s) { return cost_output(s.dt * s.u[0] * s.u[0]); }, true));
+  pb.add_term(std::make_shared<FnTerm>(
+      "final", ocp::Placement::final_node(),
+      [](const ocp::Stage& s) { return cost_output(s.x[0] * s.x[0] + s.x[1] * s.x[1]); }));
   return pb;
 }
 
-void check_derivatives_at_random_points(nlp::Problem& nlp, const std::vector<std::pair<int, double>>& positive = {}) {
+void check_derivatives_at_random_points(nlp::Problem& nlp,
+                                        const std::vector<std::pair<int, double>>& positive = {}) {
   for (unsigned seed : {1u, 2u, 3u}) {
     auto z = random_point(nlp.n_var(), seed);
     for (auto [i, v] : positive) z[static_cast<std::size_t>(i)] = v * (1 + 0.1 * seed);
@@ -90,7 +96,8 @@ void check_derivatives_at_random_points(nlp::Problem& nlp, const std::vector<std
 
 }  // namespace
 
-TEST_CASE("multiple shooting: sizes, layout, bounds and guesses of a fixed-time problem", "[transcription]") {
+TEST_CASE("multiple shooting: sizes, layout, bounds and guesses of a fixed-time problem",
+          "[transcription]") {
   const int N = 3;
   const ocp::Problem pb = double_integrator_problem(fixed_horizon(N, 1.5));
   auto d = transcribe(pb, rk4());
@@ -133,7 +140,8 @@ TEST_CASE("multiple shooting: sizes, layout, bounds and guesses of a fixed-time 
   CHECK(fams[3].name == "final");
   CHECK(fams[3].cost_instances == 1);
 
-  std::vector<double> xl(nlp.n_var()), xu(nlp.n_var()), gl(nlp.n_con()), gu(nlp.n_con()), x0(nlp.n_var());
+  std::vector<double> xl(nlp.n_var()), xu(nlp.n_var()), gl(nlp.n_con()), gu(nlp.n_con()),
+      x0(nlp.n_var());
   nlp.bounds(xl, xu, gl, gu);
   nlp.initial_guess(x0);
   for (int k = 0; k <= N; ++k) {
@@ -179,13 +187,13 @@ TEST_CASE("multiple shooting: Jacobian and Hessian patterns follow the math", "[
     CHECK(value(r, L.x(k)) == Approx(1));
     CHECK(value(r, L.x(k) + 1) == Approx(h));
     CHECK(value(r, L.u(k)) == Approx(h * h / 2));
-    CHECK(value(r, L.x(k + 1)) == -1);      // -I on x_{k+1}
+    CHECK(value(r, L.x(k + 1)) == -1);  // -I on x_{k+1}
     CHECK(value(r + 1, L.x(k + 1) + 1) == -1);
     CHECK(value(r + 1, L.x(k) + 1) == Approx(1));
     CHECK(value(r + 1, L.u(k)) == Approx(h));
     CHECK(find(J, r, L.x(k + 1) + 1) < 0);  // off-diagonal of -I absent
     CHECK(find(J, r + 1, L.x(k + 1)) < 0);
-    CHECK(find(J, r + 1, L.x(k)) < 0);      // v+ does not depend on p
+    CHECK(find(J, r + 1, L.x(k)) < 0);  // v+ does not depend on p
   }
   // No coupling across non-adjacent nodes: the rows of interval k only touch x_k, u_k, x_{k+1}.
   for (int i = 0; i < J.nnz(); ++i) {
@@ -198,19 +206,22 @@ TEST_CASE("multiple shooting: Jacobian and Hessian patterns follow the math", "[
       CHECK(c < 2);  // the initial rows: x_0 only
     }
   }
-  // Hessian: the dynamics are linear; dt a^2 gives (u_k, u_k), the final cost (p_N, p_N), (v_N, v_N).
+  // Hessian: the dynamics are linear; dt a^2 gives (u_k, u_k), the final cost (p_N, p_N), (v_N,
+  // v_N).
   const auto& H = nlp.hessian_pattern();
   CHECK(H.nnz() == N + 2);
   for (int k = 0; k < N; ++k) CHECK(find(H, L.u(k), L.u(k)) >= 0);
   CHECK(find(H, L.x(N), L.x(N)) >= 0);
   CHECK(find(H, L.x(N) + 1, L.x(N) + 1) >= 0);
-  std::vector<double> hv(static_cast<std::size_t>(H.nnz())), lambda(static_cast<std::size_t>(nlp.n_con()), 0.3);
+  std::vector<double> hv(static_cast<std::size_t>(H.nnz())),
+      lambda(static_cast<std::size_t>(nlp.n_con()), 0.3);
   REQUIRE(nlp.eval_hessian(z, 1.0, lambda, hv));
   CHECK(hv[static_cast<std::size_t>(find(H, L.u(1), L.u(1)))] == Approx(2 * h));
   CHECK(hv[static_cast<std::size_t>(find(H, L.x(N), L.x(N)))] == Approx(2));
 }
 
-TEST_CASE("multiple shooting: nonlinear continuity couples only x_k and u_k in the Hessian", "[transcription]") {
+TEST_CASE("multiple shooting: nonlinear continuity couples only x_k and u_k in the Hessian",
+          "[transcription]") {
   const int N = 4;
   ocp::Problem pb(std::make_shared<Pendulum>());
   pb.set_horizon(fixed_horizon(N, 2.0));
@@ -224,13 +235,13 @@ TEST_CASE("multiple shooting: nonlinear continuity couples only x_k and u_k in t
     const int r = H.row[i], c = H.col[i];
     CHECK(r >= c);  // lower triangle
     const int k = c / (L.nx + L.nu);
-    CHECK(k < N);                    // x_N enters linearly (-x_N)
-    CHECK(r < L.u(k) + L.nu);        // same interval group [x_k, u_k]
+    CHECK(k < N);              // x_N enters linearly (-x_N)
+    CHECK(r < L.u(k) + L.nu);  // same interval group [x_k, u_k]
   }
   for (int k = 0; k < N; ++k) {
-    CHECK(find(H, L.x(k), L.x(k)) >= 0);        // theta-theta (sin)
-    CHECK(find(H, L.u(k), L.x(k)) >= 0);        // u-theta through the RK4 stages
-    CHECK(find(H, L.x(k + 1), L.x(k)) < 0);     // no coupling across nodes
+    CHECK(find(H, L.x(k), L.x(k)) >= 0);     // theta-theta (sin)
+    CHECK(find(H, L.u(k), L.x(k)) >= 0);     // u-theta through the RK4 stages
+    CHECK(find(H, L.x(k + 1), L.x(k)) < 0);  // no coupling across nodes
   }
   check_derivatives_at_random_points(nlp);
 }
@@ -240,12 +251,15 @@ TEST_CASE("multiple shooting: exact derivatives equal finite differences", "[tra
     ocp::Problem pb = cart_pole_problem(5);
     pb.add_term(std::make_shared<FnTerm>(
         "running", ocp::Placement::intervals(),
-        [](const ocp::Stage& s) { return running_output(s.x[1] * s.x[1] + s.u[0] * s.u[0] + s.x[2] * s.u[0]); },
+        [](const ocp::Stage& s) {
+          return running_output(s.x[1] * s.x[1] + s.u[0] * s.u[0] + s.x[2] * s.u[0]);
+        },
         true));
-    pb.add_term(std::make_shared<FnTerm>("path", ocp::Placement::all_nodes(), [](const ocp::Stage& s) {
-      using sym::cos;
-      return rows_output(vec({cos(s.x[1]) + s.x[0] * s.x[3]}), {-1}, {1});
-    }));
+    pb.add_term(
+        std::make_shared<FnTerm>("path", ocp::Placement::all_nodes(), [](const ocp::Stage& s) {
+          using sym::cos;
+          return rows_output(vec({cos(s.x[1]) + s.x[0] * s.x[3]}), {-1}, {1});
+        }));
     auto d = transcribe(pb, rk4(2));
     CHECK(d->nlp().n_con() == 5 * 4 + 6);
     check_derivatives_at_random_points(d->nlp());
@@ -273,9 +287,10 @@ TEST_CASE("multiple shooting: exact derivatives equal finite differences", "[tra
     h.dt_max = 1;
     h.dt_guess = 0.2;
     pb.set_horizon(h);
-    auto tracking = std::make_shared<FnTerm>("tracking", ocp::Placement::all_nodes(), [](const ocp::Stage& s) {
-      return cost_output(sym::sq(s.x[0] - s.params[0]) * s.params[1]);
-    });
+    auto tracking =
+        std::make_shared<FnTerm>("tracking", ocp::Placement::all_nodes(), [](const ocp::Stage& s) {
+          return cost_output(sym::sq(s.x[0] - s.params[0]) * s.params[1]);
+        });
     tracking->with_stage_params(2, [](int node, std::span<double> v) {
       v[0] = 0.1 * node;
       v[1] = 1.0 + node;
@@ -283,7 +298,9 @@ TEST_CASE("multiple shooting: exact derivatives equal finite differences", "[tra
     pb.add_term(tracking);
     pb.add_term(std::make_shared<FnTerm>(
         "step", ocp::Placement::intervals(),
-        [](const ocp::Stage& s) { return rows_output(vec({s.dt * s.x[1] * s.x[1] + s.dt * s.u[0]}), {-ocp::inf}, {1}); },
+        [](const ocp::Stage& s) {
+          return rows_output(vec({s.dt * s.x[1] * s.x[1] + s.dt * s.u[0]}), {-ocp::inf}, {1});
+        },
         true));
     pb.add_term(std::make_shared<FnTerm>(
         "running", ocp::Placement::intervals(),
@@ -295,7 +312,8 @@ TEST_CASE("multiple shooting: exact derivatives equal finite differences", "[tra
   }
 }
 
-TEST_CASE("multiple shooting: per-interval dt is the last control of each interval", "[transcription]") {
+TEST_CASE("multiple shooting: per-interval dt is the last control of each interval",
+          "[transcription]") {
   const int N = 3;
   ocp::Horizon h;
   h.intervals = N;
@@ -313,7 +331,8 @@ TEST_CASE("multiple shooting: per-interval dt is the last control of each interv
   CHECK(nlp.n_con() == 2 * N + 2);
   CHECK(nlp.variable_blocks()[1].name == "u_0");
   CHECK(nlp.variable_blocks()[1].size == 2);
-  std::vector<double> xl(nlp.n_var()), xu(nlp.n_var()), gl(nlp.n_con()), gu(nlp.n_con()), x0(nlp.n_var());
+  std::vector<double> xl(nlp.n_var()), xu(nlp.n_var()), gl(nlp.n_con()), gu(nlp.n_con()),
+      x0(nlp.n_var());
   nlp.bounds(xl, xu, gl, gu);
   nlp.initial_guess(x0);
   const auto& J = nlp.jacobian_pattern();
@@ -345,7 +364,8 @@ TEST_CASE("multiple shooting: per-interval dt is the last control of each interv
   CHECK(t.p.size() == 0);
 }
 
-TEST_CASE("multiple shooting: free final time is the parameter T after the trajectory", "[transcription]") {
+TEST_CASE("multiple shooting: free final time is the parameter T after the trajectory",
+          "[transcription]") {
   const int N = 3;
   ocp::Horizon h;
   h.intervals = N;
@@ -363,7 +383,8 @@ TEST_CASE("multiple shooting: free final time is the parameter T after the traje
   const auto vb = nlp.variable_blocks();
   CHECK(vb.back().name == "p");
   CHECK(vb.back().offset == L.p());
-  std::vector<double> xl(nlp.n_var()), xu(nlp.n_var()), gl(nlp.n_con()), gu(nlp.n_con()), x0(nlp.n_var());
+  std::vector<double> xl(nlp.n_var()), xu(nlp.n_var()), gl(nlp.n_con()), gu(nlp.n_con()),
+      x0(nlp.n_var());
   nlp.bounds(xl, xu, gl, gu);
   nlp.initial_guess(x0);
   CHECK(xl[L.p()] == 0.5);
@@ -417,8 +438,9 @@ TEST_CASE("multiple shooting: running costs are integrated by the integrator", "
   const double T = 2.0, h = T / N;
   ocp::Problem pb(std::make_shared<Clock>());
   pb.set_horizon(fixed_horizon(N, T));
-  auto term = std::make_shared<FnTerm>(
-      "quadrature", ocp::Placement::all_nodes(), [](const ocp::Stage& s) { return running_output(s.x[0] * s.x[0]); });
+  auto term =
+      std::make_shared<FnTerm>("quadrature", ocp::Placement::all_nodes(),
+                               [](const ocp::Stage& s) { return running_output(s.x[0] * s.x[0]); });
   pb.add_term(term);
 
   SECTION("RK4 integrates t^2 exactly") {
@@ -457,25 +479,28 @@ TEST_CASE("multiple shooting: running costs are integrated by the integrator", "
     ocp::Problem pu(std::make_shared<Clock>());
     pu.set_horizon(fixed_horizon(N, T));
     pu.add_term(std::make_shared<FnTerm>(
-        "effort", ocp::Placement::intervals(), [](const ocp::Stage& st) { return running_output(st.u[0] * st.u[0]); },
-        true));
+        "effort", ocp::Placement::intervals(),
+        [](const ocp::Stage& st) { return running_output(st.u[0] * st.u[0]); }, true));
     auto d = transcribe(pu, rk4(2));
     const auto z = random_point(d->nlp().n_var(), 4);
     double expect = 0;
-    for (int k = 0; k < N; ++k) expect += h * z[static_cast<std::size_t>(d->layout().u(k))] * z[static_cast<std::size_t>(d->layout().u(k))];
+    for (int k = 0; k < N; ++k)
+      expect += h * z[static_cast<std::size_t>(d->layout().u(k))] *
+                z[static_cast<std::size_t>(d->layout().u(k))];
     double f = 0;
     REQUIRE(d->nlp().eval_f(z, f));
     CHECK(f == Approx(expect).epsilon(1e-13));
   }
 }
 
-TEST_CASE("multiple shooting: stage parameters are filled per node, terms traced once per variant", "[transcription]") {
+TEST_CASE("multiple shooting: stage parameters are filled per node, terms traced once per variant",
+          "[transcription]") {
   const int N = 4;
   ocp::Problem pb(std::make_shared<DoubleIntegrator>());
   pb.set_horizon(fixed_horizon(N, 1.0));
-  auto term = std::make_shared<FnTerm>("tracking", ocp::Placement::all_nodes(), [](const ocp::Stage& s) {
-    return cost_output(sym::sq(s.x[0] - s.params[0]));
-  });
+  auto term = std::make_shared<FnTerm>(
+      "tracking", ocp::Placement::all_nodes(),
+      [](const ocp::Stage& s) { return cost_output(sym::sq(s.x[0] - s.params[0])); });
   term->with_stage_params(1, [](int node, std::span<double> v) { v[0] = node; });
   pb.add_term(term);
   auto d = transcribe(pb, euler());
@@ -500,14 +525,15 @@ TEST_CASE("multiple shooting: guesses, boxes and their order", "[transcription]"
   for (int k = 0; k < N; ++k) g.u.push_back({0.5 + k});
   pb.set_guess(g);
   pb.add_term(std::make_shared<FnTerm>(
-      "limits", ocp::Placement::all_nodes(), [](const ocp::Stage&) { return ocp::TermOutput{}; }, false,
-      std::vector<ocp::Box>{{"p", -1, 1}, {"a", -1, 2}}));
+      "limits", ocp::Placement::all_nodes(), [](const ocp::Stage&) { return ocp::TermOutput{}; },
+      false, std::vector<ocp::Box>{{"p", -1, 1}, {"a", -1, 2}}));
   pb.add_term(fix("start", ocp::Placement::initial(), {{"p", 0.5}}));
   auto d = transcribe(pb, rk4());
   auto& nlp = d->nlp();
   const auto& L = d->layout();
   CHECK(nlp.n_con() == 2 * N);  // boxes add no rows
-  std::vector<double> xl(nlp.n_var()), xu(nlp.n_var()), gl(nlp.n_con()), gu(nlp.n_con()), x0(nlp.n_var());
+  std::vector<double> xl(nlp.n_var()), xu(nlp.n_var()), gl(nlp.n_con()), gu(nlp.n_con()),
+      x0(nlp.n_var());
   nlp.bounds(xl, xu, gl, gu);
   nlp.initial_guess(x0);
   CHECK(xl[L.x(0)] == 0.5);  // the later term overrides
@@ -527,7 +553,8 @@ TEST_CASE("multiple shooting: guesses, boxes and their order", "[transcription]"
   }
 }
 
-TEST_CASE("multiple shooting: invalid problems are refused with clear messages", "[transcription]") {
+TEST_CASE("multiple shooting: invalid problems are refused with clear messages",
+          "[transcription]") {
   using Catch::Matchers::Contains;
   auto msg_of = [](auto&& f) -> std::string {
     try {
@@ -541,7 +568,8 @@ TEST_CASE("multiple shooting: invalid problems are refused with clear messages",
   CHECK(ms.name() == "multiple_shooting");
   SECTION("no horizon") {
     const ocp::Problem pb(std::make_shared<DoubleIntegrator>());
-    CHECK_THAT(msg_of([&] { (void)ms.transcribe(pb, rk4()); }), Contains("invalid problem") && Contains("interval"));
+    CHECK_THAT(msg_of([&] { (void)ms.transcribe(pb, rk4()); }),
+               Contains("invalid problem") && Contains("interval"));
   }
   SECTION("no integrator") {
     const ocp::Problem pb = double_integrator_problem(fixed_horizon(2, 1));
@@ -554,17 +582,20 @@ TEST_CASE("multiple shooting: invalid problems are refused with clear messages",
   }
   SECTION("rows with the wrong number of bounds") {
     ocp::Problem pb = double_integrator_problem(fixed_horizon(2, 1));
-    pb.add_term(std::make_shared<FnTerm>("broken_rows", ocp::Placement::final_node(), [](const ocp::Stage& s) {
-      return rows_output(vec({s.x[0], s.x[1]}), {0}, {0});
-    }));
-    CHECK_THAT(msg_of([&] { (void)ms.transcribe(pb, rk4()); }), Contains("broken_rows") && Contains("2 rows"));
+    pb.add_term(std::make_shared<FnTerm>("broken_rows", ocp::Placement::final_node(),
+                                         [](const ocp::Stage& s) {
+                                           return rows_output(vec({s.x[0], s.x[1]}), {0}, {0});
+                                         }));
+    CHECK_THAT(msg_of([&] { (void)ms.transcribe(pb, rk4()); }),
+               Contains("broken_rows") && Contains("2 rows"));
   }
   SECTION("a term reading a control at the final node") {
     ocp::Problem pb = double_integrator_problem(fixed_horizon(2, 1));
-    pb.add_term(std::make_shared<FnTerm>("needs_u", ocp::Placement::all_nodes(), [](const ocp::Stage& s) {
-      return cost_output(s.variable("a"));
-    }));
-    CHECK_THAT(msg_of([&] { (void)ms.transcribe(pb, rk4()); }), Contains("needs_u") && Contains("final node"));
+    pb.add_term(
+        std::make_shared<FnTerm>("needs_u", ocp::Placement::all_nodes(),
+                                 [](const ocp::Stage& s) { return cost_output(s.variable("a")); }));
+    CHECK_THAT(msg_of([&] { (void)ms.transcribe(pb, rk4()); }),
+               Contains("needs_u") && Contains("final node"));
   }
   SECTION("a box on an unknown variable, or on dt with a fixed horizon") {
     ocp::Problem pb = double_integrator_problem(fixed_horizon(2, 1));
@@ -607,9 +638,9 @@ TEST_CASE("multiple shooting: terms placed on actions and ranges", "[transcripti
   pb.set_schedule(s);
   auto rows = [](const ocp::Stage& st) { return rows_output(vec({st.x[0]}), {-1}, {1}); };
   pb.add_term(std::make_shared<FnTerm>("in_flight", ocp::Placement::of_action("flight"), rows));
-  pb.add_term(std::make_shared<FnTerm>("flight_u", ocp::Placement::of_action("flight"),
-                                       [](const ocp::Stage& st) { return rows_output(vec({st.u[0]}), {-1}, {1}); },
-                                       true));
+  pb.add_term(std::make_shared<FnTerm>(
+      "flight_u", ocp::Placement::of_action("flight"),
+      [](const ocp::Stage& st) { return rows_output(vec({st.u[0]}), {-1}, {1}); }, true));
   pb.add_term(std::make_shared<FnTerm>("last_two", ocp::Placement::range(-2, -1), rows));
   auto d = transcribe(pb, euler());
   const auto fams = d->nlp().families();
@@ -634,7 +665,8 @@ TEST_CASE("multiple shooting: a model without controls has no u_k blocks", "[tra
   ocp::Problem pb(std::make_shared<Decay>());
   pb.set_horizon(fixed_horizon(N, 1.0));
   pb.add_term(std::make_shared<FnTerm>(
-      "energy", ocp::Placement::intervals(), [](const ocp::Stage& st) { return running_output(st.x[0] * st.x[0]); }));
+      "energy", ocp::Placement::intervals(),
+      [](const ocp::Stage& st) { return running_output(st.x[0] * st.x[0]); }));
   auto d = transcribe(pb, rk4(4));
   auto& nlp = d->nlp();
   CHECK(nlp.n_var() == N + 1);

@@ -21,7 +21,8 @@ nlp::Result solve(nlp::Problem& problem) {
 
 TEST_CASE("B3 brachistochrone (N = 40, free T) solves to T* = 1.8016", "[transcription][ipopt]") {
   const ocp::Problem pb = brachistochrone_problem(40);
-  const auto d = transcriptions::MultipleShooting().transcribe(pb, std::make_shared<integrators::Rk4>());
+  const auto d =
+      transcriptions::MultipleShooting().transcribe(pb, std::make_shared<integrators::Rk4>());
   CHECK(d->nlp().n_var() == 41 * 3 + 40 + 1);
   CHECK(d->nlp().n_con() == 40 * 3);
   const nlp::Result r = solve(d->nlp());
@@ -38,7 +39,8 @@ TEST_CASE("B3 brachistochrone (N = 40, free T) solves to T* = 1.8016", "[transcr
 
 TEST_CASE("B1 cart-pole swing-up (N = 100) solves", "[transcription][ipopt]") {
   const ocp::Problem pb = cart_pole_problem(100);
-  const auto d = transcriptions::MultipleShooting().transcribe(pb, std::make_shared<integrators::Rk4>());
+  const auto d =
+      transcriptions::MultipleShooting().transcribe(pb, std::make_shared<integrators::Rk4>());
   CHECK(d->nlp().n_var() == 101 * 4 + 100);
   CHECK(d->nlp().n_con() == 100 * 4);
   const nlp::Result r = solve(d->nlp());

@@ -1,4 +1,5 @@
-// Loading the integrators and multiple shooting through plugin::Registry (the build tree's plugins).
+// Loading the integrators and multiple shooting through plugin::Registry (the build tree's
+// plugins).
 #include <belay/config.hpp>
 #include <belay/plugin.hpp>
 #include <catch2/catch.hpp>
@@ -26,7 +27,8 @@ std::vector<double> step_at(const ocp::Integrator& integ, double x0, double h0) 
   const VectorX x = sym::symbols("x", 1);
   const Expr h = Expr::symbol("h");
   using sym::sin;
-  const VectorX xn = integ.step([](const VectorX& y, const VectorX&) { return vec({sin(y[0])}); }, x, VectorX(0), h);
+  const VectorX xn = integ.step([](const VectorX& y, const VectorX&) { return vec({sin(y[0])}); },
+                                x, VectorX(0), h);
   sym::Function f("step", {{"x", x}, {"h", h}}, {{"xn", xn}});
   return f({{x0}, {h0}})[0];
 }
@@ -52,18 +54,23 @@ TEST_CASE("the integrator plugins load by name with validated substeps", "[integ
   CHECK(euler->name() == "euler");
   CHECK(step_at(*euler, 0.3, 0.5)[0] == Approx(0.3 + 0.5 * std::sin(0.3)));
 
-  CHECK_THROWS_AS((void)registry.create<ocp::Integrator>("rk4", cfg::parse("{substeps: 0}")), cfg::ConfigError);
-  CHECK_THROWS_AS((void)registry.create<ocp::Integrator>("euler", cfg::parse("{substeps: 1.5}")), cfg::ConfigError);
-  CHECK_THROWS_AS((void)registry.create<ocp::Integrator>("rk4", cfg::parse("{method: x}")), cfg::ConfigError);
+  CHECK_THROWS_AS((void)registry.create<ocp::Integrator>("rk4", cfg::parse("{substeps: 0}")),
+                  cfg::ConfigError);
+  CHECK_THROWS_AS((void)registry.create<ocp::Integrator>("euler", cfg::parse("{substeps: 1.5}")),
+                  cfg::ConfigError);
+  CHECK_THROWS_AS((void)registry.create<ocp::Integrator>("rk4", cfg::parse("{method: x}")),
+                  cfg::ConfigError);
 }
 
-TEST_CASE("multiple shooting loads as a plugin and transcribes with a plugin integrator", "[transcription][plugin]") {
+TEST_CASE("multiple shooting loads as a plugin and transcribes with a plugin integrator",
+          "[transcription][plugin]") {
   const auto registry = build_tree_registry();
   const auto ms = registry.create<ocp::Transcription>("multiple_shooting");
   REQUIRE(ms);
   CHECK(ms->name() == "multiple_shooting");
   CHECK(registry.create<ocp::Transcription>("multiple_shooting", cfg::parse("{}")));
-  CHECK_THROWS_AS((void)registry.create<ocp::Transcription>("multiple_shooting", cfg::parse("{integrator: rk4}")),
+  CHECK_THROWS_AS((void)registry.create<ocp::Transcription>("multiple_shooting",
+                                                            cfg::parse("{integrator: rk4}")),
                   cfg::ConfigError);
   const auto rk4 = registry.create<ocp::Integrator>("rk4");
   const ocp::Problem pb = cart_pole_problem(10);

@@ -14,7 +14,9 @@ bool all_finite(std::span<const double> v) {
     if (!std::isfinite(d)) return false;
   return true;
 }
-std::uint64_t key(int r, int c) { return (static_cast<std::uint64_t>(r) << 32) | static_cast<std::uint32_t>(c); }
+std::uint64_t key(int r, int c) {
+  return (static_cast<std::uint64_t>(r) << 32) | static_cast<std::uint32_t>(c);
+}
 }  // namespace
 
 StagedProblem::StagedProblem(int n_var)
@@ -26,18 +28,22 @@ StagedProblem::StagedProblem(int n_var)
 }
 
 void StagedProblem::set_bounds(int i, double lower, double upper) {
-  if (i < 0 || i >= n_var_) throw std::out_of_range("nlp::StagedProblem::set_bounds: variable index out of range");
+  if (i < 0 || i >= n_var_)
+    throw std::out_of_range("nlp::StagedProblem::set_bounds: variable index out of range");
   x_lb_[i] = lower;
   x_ub_[i] = upper;
 }
 void StagedProblem::set_guess(int i, double value) {
-  if (i < 0 || i >= n_var_) throw std::out_of_range("nlp::StagedProblem::set_guess: variable index out of range");
+  if (i < 0 || i >= n_var_)
+    throw std::out_of_range("nlp::StagedProblem::set_guess: variable index out of range");
   x0_[i] = value;
 }
-void StagedProblem::add_variable_block(Block block) { var_blocks_.push_back(std::move(block)); }
+void StagedProblem::add_variable_block(Block block) {
+  var_blocks_.push_back(std::move(block));
+}
 
-int StagedProblem::add_block(std::string family, const sym::VectorX& z, const sym::VectorX& p, const sym::Expr* cost,
-                             const sym::VectorX& g) {
+int StagedProblem::add_block(std::string family, const sym::VectorX& z, const sym::VectorX& p,
+                             const sym::Expr* cost, const sym::VectorX& g) {
   if (finalized_) throw std::logic_error("nlp::StagedProblem: add_block after finalize");
   Stage s;
   s.family = std::move(family);
@@ -49,29 +55,37 @@ int StagedProblem::add_block(std::string family, const sym::VectorX& z, const sy
   s.p = sym::SparseExpr(p);
   if (cost) s.cost_expr = sym::SparseExpr(*cost);
   s.g_expr = sym::SparseExpr(g);
-  if (!s.has_cost && s.ng == 0) throw std::invalid_argument("nlp::StagedProblem: block '" + s.family + "' has neither cost nor rows");
+  if (!s.has_cost && s.ng == 0)
+    throw std::invalid_argument("nlp::StagedProblem: block '" + s.family +
+                                "' has neither cost nor rows");
   blocks_.push_back(std::move(s));
   return static_cast<int>(blocks_.size()) - 1;
 }
 
-int StagedProblem::add_instance(int block, std::vector<int> vars, std::vector<double> params, std::vector<double> g_lb,
-                                std::vector<double> g_ub) {
+int StagedProblem::add_instance(int block, std::vector<int> vars, std::vector<double> params,
+                                std::vector<double> g_lb, std::vector<double> g_ub) {
   if (finalized_) throw std::logic_error("nlp::StagedProblem: add_instance after finalize");
-  if (block < 0 || block >= n_blocks()) throw std::out_of_range("nlp::StagedProblem::add_instance: no such block");
+  if (block < 0 || block >= n_blocks())
+    throw std::out_of_range("nlp::StagedProblem::add_instance: no such block");
   const Stage& s = blocks_[block];
   const std::string where = "nlp::StagedProblem: instance of '" + s.family + "': ";
   if (static_cast<int>(vars.size()) != s.nz)
-    throw std::invalid_argument(where + std::to_string(vars.size()) + " variables for " + std::to_string(s.nz));
+    throw std::invalid_argument(where + std::to_string(vars.size()) + " variables for " +
+                                std::to_string(s.nz));
   if (static_cast<int>(params.size()) != s.np)
-    throw std::invalid_argument(where + std::to_string(params.size()) + " parameters for " + std::to_string(s.np));
+    throw std::invalid_argument(where + std::to_string(params.size()) + " parameters for " +
+                                std::to_string(s.np));
   if (static_cast<int>(g_lb.size()) != s.ng || static_cast<int>(g_ub.size()) != s.ng)
-    throw std::invalid_argument(where + "bounds for " + std::to_string(g_lb.size()) + "/" + std::to_string(g_ub.size()) +
-                                " rows, the block has " + std::to_string(s.ng));
+    throw std::invalid_argument(where + "bounds for " + std::to_string(g_lb.size()) + "/" +
+                                std::to_string(g_ub.size()) + " rows, the block has " +
+                                std::to_string(s.ng));
   for (int v : vars)
-    if (v < 0 || v >= n_var_) throw std::out_of_range(where + "variable index " + std::to_string(v) + " out of range");
+    if (v < 0 || v >= n_var_)
+      throw std::out_of_range(where + "variable index " + std::to_string(v) + " out of range");
   for (int r = 0; r < s.ng; ++r)
     if (g_lb[r] > g_ub[r])
-      throw std::invalid_argument(where + "row " + std::to_string(r) + " has lower bound > upper bound");
+      throw std::invalid_argument(where + "row " + std::to_string(r) +
+                                  " has lower bound > upper bound");
   Instance in;
   in.block = block;
   in.vars = std::move(vars);
@@ -153,7 +167,8 @@ void StagedProblem::finalize() {
 }
 
 void StagedProblem::check_finalized(const char* what) const {
-  if (!finalized_) throw std::logic_error(std::string("nlp::StagedProblem::") + what + " before finalize()");
+  if (!finalized_)
+    throw std::logic_error(std::string("nlp::StagedProblem::") + what + " before finalize()");
 }
 
 std::vector<StagedProblem::Family> StagedProblem::families() const {
@@ -178,7 +193,8 @@ std::vector<Block> StagedProblem::constraint_blocks() const {
   for (const Instance& in : instances_) {
     const Stage& s = blocks_[in.block];
     if (s.ng == 0) continue;
-    if (!out.empty() && out.back().name == s.family && out.back().offset + out.back().size == in.row0)
+    if (!out.empty() && out.back().name == s.family &&
+        out.back().offset + out.back().size == in.row0)
       out.back().size += s.ng;
     else
       out.push_back(Block{s.family, in.row0, s.ng});
@@ -194,7 +210,9 @@ void StagedProblem::bounds(std::span<double> x_lb, std::span<double> x_ub, std::
   std::copy(g_ub_.begin(), g_ub_.end(), g_ub.begin());
 }
 
-void StagedProblem::initial_guess(std::span<double> x0) const { std::copy(x0_.begin(), x0_.end(), x0.begin()); }
+void StagedProblem::initial_guess(std::span<double> x0) const {
+  std::copy(x0_.begin(), x0_.end(), x0.begin());
+}
 
 void StagedProblem::gather(const Instance& in, std::span<const double> x) {
   for (std::size_t i = 0; i < in.vars.size(); ++i) z_[i] = x[in.vars[i]];
@@ -258,8 +276,8 @@ bool StagedProblem::eval_jac_g(std::span<const double> x, std::span<double> valu
   return all_finite(values);
 }
 
-bool StagedProblem::eval_hessian(std::span<const double> x, double sigma, std::span<const double> lambda,
-                                 std::span<double> values) {
+bool StagedProblem::eval_hessian(std::span<const double> x, double sigma,
+                                 std::span<const double> lambda, std::span<double> values) {
   check_finalized("eval_hessian");
   std::fill(values.begin(), values.end(), 0.0);
   for (const Instance& in : instances_) {

@@ -27,7 +27,8 @@ void Horizon::validate() const {
 
 void Schedule::append(std::string action, int n_intervals) {
   if (action.empty()) throw std::invalid_argument("schedule: empty action name");
-  if (n_intervals < 1) throw std::invalid_argument("schedule: action '" + action + "' needs at least one interval");
+  if (n_intervals < 1)
+    throw std::invalid_argument("schedule: action '" + action + "' needs at least one interval");
   spans_.push_back({std::move(action), intervals(), n_intervals});
 }
 
@@ -45,12 +46,14 @@ std::vector<std::string> Schedule::actions() const {
   return a;
 }
 
-std::vector<int> Schedule::nodes_of(const std::string& action, bool include_final, int n_intervals) const {
+std::vector<int> Schedule::nodes_of(const std::string& action, bool include_final,
+                                    int n_intervals) const {
   std::vector<int> nodes;
   for (const auto& s : spans_) {
     if (s.action != action) continue;
     for (int k = s.first_interval; k < s.first_interval + s.n_intervals; ++k) nodes.push_back(k);
-    if (include_final && s.first_interval + s.n_intervals == n_intervals) nodes.push_back(n_intervals);
+    if (include_final && s.first_interval + s.n_intervals == n_intervals)
+      nodes.push_back(n_intervals);
   }
   return nodes;
 }
@@ -58,7 +61,8 @@ std::vector<int> Schedule::nodes_of(const std::string& action, bool include_fina
 const std::string& Schedule::action_at(int interval) const {
   static const std::string none;
   for (const auto& s : spans_)
-    if (interval >= s.first_interval && interval < s.first_interval + s.n_intervals) return s.action;
+    if (interval >= s.first_interval && interval < s.first_interval + s.n_intervals)
+      return s.action;
   return none;
 }
 

@@ -31,7 +31,8 @@ const char* placement_forms =
     "all, initial, final, intervals, action:NAME, action:NAME:no_final, a node index, or a list "
     "[first, last] of node indices (negatives count from the end, -1 = the final node)";
 
-config::ConfigError placement_error(const config::Node& node, std::string_view key, const std::string& what) {
+config::ConfigError placement_error(const config::Node& node, std::string_view key,
+                                    const std::string& what) {
   return config::ConfigError(node.location(), std::string(key),
                              what + "; expected " + placement_forms);
 }
@@ -57,7 +58,8 @@ Placement placement_from(const config::Node& node, std::string_view key) {
   if (node.is_scalar()) {
     const std::string& t = node.text();
     if (!node.quoted())
-      if (auto k = parse_int(t)) return Placement::range(static_cast<int>(*k), static_cast<int>(*k));
+      if (auto k = parse_int(t))
+        return Placement::range(static_cast<int>(*k), static_cast<int>(*k));
     if (t == "all") return Placement::all_nodes();
     if (t == "initial") return Placement::initial();
     if (t == "final") return Placement::final_node();
@@ -66,7 +68,8 @@ Placement placement_from(const config::Node& node, std::string_view key) {
       std::string rest = t.substr(7);
       bool include_final = true;
       const std::string suffix = ":no_final";
-      if (rest.size() > suffix.size() && rest.compare(rest.size() - suffix.size(), suffix.size(), suffix) == 0) {
+      if (rest.size() > suffix.size() &&
+          rest.compare(rest.size() - suffix.size(), suffix.size(), suffix) == 0) {
         include_final = false;
         rest.resize(rest.size() - suffix.size());
       }
@@ -78,22 +81,24 @@ Placement placement_from(const config::Node& node, std::string_view key) {
   }
   if (node.is_sequence()) {
     if (node.items().size() != 2)
-      throw placement_error(node, key,
-                            "a node range needs 2 indices, got " + std::to_string(node.items().size()));
+      throw placement_error(
+          node, key, "a node range needs 2 indices, got " + std::to_string(node.items().size()));
     int ends[2] = {0, 0};
     for (std::size_t i = 0; i < 2; ++i) {
       const config::Node& item = node.items()[i];
       auto k = item.is_scalar() && !item.quoted() ? parse_int(item.text()) : std::nullopt;
       if (!k || *k < std::numeric_limits<int>::min() || *k > std::numeric_limits<int>::max())
-        throw config::ConfigError(item.location(), config::index_key(key, i),
-                                  "expected a node index (an integer), got " +
-                                      (item.is_scalar() ? "'" + item.text() + "'" : item.describe()));
+        throw config::ConfigError(
+            item.location(), config::index_key(key, i),
+            "expected a node index (an integer), got " +
+                (item.is_scalar() ? "'" + item.text() + "'" : item.describe()));
       ends[i] = static_cast<int>(*k);
     }
     // Both ends of the same sign must be ordered; mixed signs are checked when resolved.
     if ((ends[0] >= 0) == (ends[1] >= 0) && ends[0] > ends[1])
-      throw placement_error(node, key,
-                            "empty node range [" + std::to_string(ends[0]) + ", " + std::to_string(ends[1]) + "]");
+      throw placement_error(
+          node, key,
+          "empty node range [" + std::to_string(ends[0]) + ", " + std::to_string(ends[1]) + "]");
     return Placement::range(ends[0], ends[1]);
   }
   throw placement_error(node, key, "got " + node.describe());
@@ -116,24 +121,34 @@ Placement placement_from(const config::Options& options, std::string_view name) 
     for (auto k : *v) seq.push_back(config::Node::scalar(std::to_string(k), e.location));
     return placement_from(seq, options.path(name));
   }
-  options.fail(name, std::string("expected ") + placement_forms + ", got " + config::describe(e.value));
+  options.fail(name,
+               std::string("expected ") + placement_forms + ", got " + config::describe(e.value));
 }
 
 std::string placement_text(const Placement& p) {
   switch (p.where) {
-    case Placement::Where::all: return "all";
-    case Placement::Where::initial: return "initial";
-    case Placement::Where::final: return "final";
-    case Placement::Where::intervals: return "intervals";
-    case Placement::Where::range: return "[" + std::to_string(p.first) + ", " + std::to_string(p.last) + "]";
-    case Placement::Where::action: return "action:" + p.action + (p.include_final ? "" : ":no_final");
+    case Placement::Where::all:
+      return "all";
+    case Placement::Where::initial:
+      return "initial";
+    case Placement::Where::final:
+      return "final";
+    case Placement::Where::intervals:
+      return "intervals";
+    case Placement::Where::range:
+      return "[" + std::to_string(p.first) + ", " + std::to_string(p.last) + "]";
+    case Placement::Where::action:
+      return "action:" + p.action + (p.include_final ? "" : ":no_final");
   }
   return "?";
 }
 
-// ---- numbers --------------------------------------------------------------------------------------
+// ---- numbers
+// --------------------------------------------------------------------------------------
 
-config::Option numbers_option(const std::string& name) { return config::Option::any(name); }
+config::Option numbers_option(const std::string& name) {
+  return config::Option::any(name);
+}
 
 std::optional<double> parse_number(const config::Node& node) {
   if (!node.is_scalar() || node.quoted()) return std::nullopt;
@@ -174,13 +189,15 @@ std::optional<Numbers> numbers_from(const config::Options& options, std::string_
     return out;
   }
   const auto* n = std::get_if<config::Node>(&e.value);
-  if (!n) options.fail(name, "expected a number or a list of numbers, got " + config::describe(e.value));
+  if (!n)
+    options.fail(name, "expected a number or a list of numbers, got " + config::describe(e.value));
   if (n->is_null()) return std::nullopt;
   const config::Location& where = n->location().known() ? n->location() : e.location;
   if (n->is_scalar()) {
     auto d = parse_number(*n);
-    if (!d) throw config::ConfigError(where, options.path(name),
-                                      "expected a number or a list of numbers, got '" + n->text() + "'");
+    if (!d)
+      throw config::ConfigError(where, options.path(name),
+                                "expected a number or a list of numbers, got '" + n->text() + "'");
     out.values = {*d};
     out.scalar = true;
     return out;
@@ -190,26 +207,30 @@ std::optional<Numbers> numbers_from(const config::Options& options, std::string_
       const config::Node& item = n->items()[i];
       auto d = parse_number(item);
       if (!d)
-        throw config::ConfigError(item.location().known() ? item.location() : where,
-                                  config::index_key(options.path(name), i),
-                                  "expected a number, got " +
-                                      (item.is_scalar() ? "'" + item.text() + "'" : item.describe()));
+        throw config::ConfigError(
+            item.location().known() ? item.location() : where,
+            config::index_key(options.path(name), i),
+            "expected a number, got " +
+                (item.is_scalar() ? "'" + item.text() + "'" : item.describe()));
       out.values.push_back(*d);
     }
     return out;
   }
-  throw config::ConfigError(where, options.path(name), "expected a number or a list of numbers, got " + n->describe());
+  throw config::ConfigError(where, options.path(name),
+                            "expected a number or a list of numbers, got " + n->describe());
 }
 
-std::vector<double> Numbers::sized(std::size_t n, const config::Options& options, std::string_view name,
-                                   const std::string& what) const {
+std::vector<double> Numbers::sized(std::size_t n, const config::Options& options,
+                                   std::string_view name, const std::string& what) const {
   if (scalar) return std::vector<double>(n, values.front());
   if (values.size() == n) return values;
-  options.fail(name, "wrong size: expected one number or a list of " + std::to_string(n) + " (" + what + "), got " +
-                         std::to_string(values.size()) + (values.size() == 1 ? " number" : " numbers"));
+  options.fail(name, "wrong size: expected one number or a list of " + std::to_string(n) + " (" +
+                         what + "), got " + std::to_string(values.size()) +
+                         (values.size() == 1 ? " number" : " numbers"));
 }
 
-// ---- variables ------------------------------------------------------------------------------------
+// ---- variables
+// ------------------------------------------------------------------------------------
 
 namespace {
 void add_set(std::vector<std::string>& out, const VariableSet* set) {
@@ -227,7 +248,8 @@ std::string known_variables(const VariableSets& sets, VariableKinds allowed) {
   return join_names(names);
 }
 
-std::optional<std::vector<StageVariable>> find_variable(std::string_view name, const VariableSets& sets,
+std::optional<std::vector<StageVariable>> find_variable(std::string_view name,
+                                                        const VariableSets& sets,
                                                         VariableKinds allowed) {
   using K = StageVariable::Kind;
   if (name == "dt") {
@@ -241,7 +263,8 @@ std::optional<std::vector<StageVariable>> find_variable(std::string_view name, c
   // Exact component names first (in any set), then vector bases.
   for (const auto& [set, kind] : order)
     if (set)
-      if (int i = set->find(name); i >= 0) return std::vector<StageVariable>{{kind, i, (*set)[i].name}};
+      if (int i = set->find(name); i >= 0)
+        return std::vector<StageVariable>{{kind, i, (*set)[i].name}};
   const std::string prefix = std::string(name) + "[";
   for (const auto& [set, kind] : order) {
     if (!set) continue;
@@ -253,7 +276,8 @@ std::optional<std::vector<StageVariable>> find_variable(std::string_view name, c
   return std::nullopt;
 }
 
-std::vector<StageVariable> resolve_variables(const std::vector<std::string>& names, const VariableSets& sets,
+std::vector<StageVariable> resolve_variables(const std::vector<std::string>& names,
+                                             const VariableSets& sets,
                                              const config::Options& options, std::string_view key,
                                              VariableKinds allowed) {
   std::vector<StageVariable> out;
@@ -266,8 +290,9 @@ std::vector<StageVariable> resolve_variables(const std::vector<std::string>& nam
       options.fail(key, msg + "; known: " + known_variables(sets, allowed));
     }
     for (auto& v : *found) {
-      const bool dup = std::any_of(out.begin(), out.end(),
-                                   [&](const StageVariable& w) { return w.kind == v.kind && w.index == v.index; });
+      const bool dup = std::any_of(out.begin(), out.end(), [&](const StageVariable& w) {
+        return w.kind == v.kind && w.index == v.index;
+      });
       if (dup) options.fail(key, "variable '" + v.name + "' is listed twice");
       out.push_back(std::move(v));
     }
@@ -277,25 +302,34 @@ std::vector<StageVariable> resolve_variables(const std::vector<std::string>& nam
 
 bool available(const Stage& stage, const StageVariable& v) {
   switch (v.kind) {
-    case StageVariable::Kind::state: return v.index < stage.x.size();
-    case StageVariable::Kind::control: return v.index < stage.u.size();
-    case StageVariable::Kind::parameter: return v.index < stage.p.size();
-    case StageVariable::Kind::dt: return stage.has_controls();
+    case StageVariable::Kind::state:
+      return v.index < stage.x.size();
+    case StageVariable::Kind::control:
+      return v.index < stage.u.size();
+    case StageVariable::Kind::parameter:
+      return v.index < stage.p.size();
+    case StageVariable::Kind::dt:
+      return stage.has_controls();
   }
   return false;
 }
 
 sym::Expr stage_value(const Stage& stage, const StageVariable& v) {
   if (!available(stage, v))
-    throw std::out_of_range("variable '" + v.name + "' does not exist on this stage" +
-                            (v.kind == StageVariable::Kind::control || v.kind == StageVariable::Kind::dt
-                                 ? std::string(" (the final node has no controls)")
-                                 : std::string()));
+    throw std::out_of_range(
+        "variable '" + v.name + "' does not exist on this stage" +
+        (v.kind == StageVariable::Kind::control || v.kind == StageVariable::Kind::dt
+             ? std::string(" (the final node has no controls)")
+             : std::string()));
   switch (v.kind) {
-    case StageVariable::Kind::state: return stage.x[v.index];
-    case StageVariable::Kind::control: return stage.u[v.index];
-    case StageVariable::Kind::parameter: return stage.p[v.index];
-    case StageVariable::Kind::dt: return stage.dt;
+    case StageVariable::Kind::state:
+      return stage.x[v.index];
+    case StageVariable::Kind::control:
+      return stage.u[v.index];
+    case StageVariable::Kind::parameter:
+      return stage.p[v.index];
+    case StageVariable::Kind::dt:
+      return stage.dt;
   }
   return {};
 }

@@ -4,7 +4,8 @@
 
 namespace belay::ocp {
 
-sym::VectorX Model::quantity(std::string_view name, const sym::VectorX&, const sym::VectorX&) const {
+sym::VectorX Model::quantity(std::string_view name, const sym::VectorX&,
+                             const sym::VectorX&) const {
   std::string known;
   for (const auto& q : quantities()) known += (known.empty() ? "" : ", ") + q;
   throw std::out_of_range("model '" + this->name() + "' has no quantity '" + std::string(name) +
@@ -38,21 +39,21 @@ void Problem::validate() const {
   for (const auto& t : terms_) (void)t->placement().resolve(n, schedule_);
   if (!guess_.x.empty()) {
     if (static_cast<int>(guess_.x.size()) != n + 1)
-      throw std::invalid_argument("state guess has " + std::to_string(guess_.x.size()) + " nodes, expected " +
-                                  std::to_string(n + 1));
+      throw std::invalid_argument("state guess has " + std::to_string(guess_.x.size()) +
+                                  " nodes, expected " + std::to_string(n + 1));
     for (const auto& row : guess_.x)
       if (static_cast<int>(row.size()) != states_.size())
-        throw std::invalid_argument("state guess row has " + std::to_string(row.size()) + " entries, expected " +
-                                    std::to_string(states_.size()));
+        throw std::invalid_argument("state guess row has " + std::to_string(row.size()) +
+                                    " entries, expected " + std::to_string(states_.size()));
   }
   if (!guess_.u.empty()) {
     if (static_cast<int>(guess_.u.size()) != n)
-      throw std::invalid_argument("control guess has " + std::to_string(guess_.u.size()) + " intervals, expected " +
-                                  std::to_string(n));
+      throw std::invalid_argument("control guess has " + std::to_string(guess_.u.size()) +
+                                  " intervals, expected " + std::to_string(n));
     for (const auto& row : guess_.u)
       if (static_cast<int>(row.size()) != controls_.size())
-        throw std::invalid_argument("control guess row has " + std::to_string(row.size()) + " entries, expected " +
-                                    std::to_string(controls_.size()));
+        throw std::invalid_argument("control guess row has " + std::to_string(row.size()) +
+                                    " entries, expected " + std::to_string(controls_.size()));
   }
 }
 

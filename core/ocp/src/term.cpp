@@ -12,16 +12,21 @@ std::vector<int> Placement::resolve(int n, const Schedule& schedule) const {
     case Where::all:
       for (int k = 0; k <= n; ++k) nodes.push_back(k);
       break;
-    case Where::initial: nodes.push_back(0); break;
-    case Where::final: nodes.push_back(n); break;
+    case Where::initial:
+      nodes.push_back(0);
+      break;
+    case Where::final:
+      nodes.push_back(n);
+      break;
     case Where::intervals:
       for (int k = 0; k < n; ++k) nodes.push_back(k);
       break;
     case Where::range: {
       const int a = first < 0 ? n + 1 + first : first, b = last < 0 ? n + 1 + last : last;
       if (a < 0 || b > n || a > b)
-        throw std::invalid_argument("node range [" + std::to_string(first) + ", " + std::to_string(last) +
-                                    "] is outside the horizon's nodes 0.." + std::to_string(n));
+        throw std::invalid_argument("node range [" + std::to_string(first) + ", " +
+                                    std::to_string(last) + "] is outside the horizon's nodes 0.." +
+                                    std::to_string(n));
       for (int k = a; k <= b; ++k) nodes.push_back(k);
       break;
     }
@@ -43,12 +48,18 @@ std::vector<int> Placement::resolve(int n, const Schedule& schedule) const {
 
 std::string Placement::str() const {
   switch (where) {
-    case Where::all: return "all nodes";
-    case Where::initial: return "initial node";
-    case Where::final: return "final node";
-    case Where::intervals: return "interval nodes";
-    case Where::range: return "nodes " + std::to_string(first) + ".." + std::to_string(last);
-    case Where::action: return "action " + action;
+    case Where::all:
+      return "all nodes";
+    case Where::initial:
+      return "initial node";
+    case Where::final:
+      return "final node";
+    case Where::intervals:
+      return "interval nodes";
+    case Where::range:
+      return "nodes " + std::to_string(first) + ".." + std::to_string(last);
+    case Where::action:
+      return "action " + action;
   }
   return "?";
 }

@@ -15,17 +15,20 @@ std::string list(const std::vector<Component>& c) {
 
 int VariableSet::add(std::string name, double lower, double upper, double guess) {
   if (name.empty()) throw std::invalid_argument("ocp::VariableSet: empty component name");
-  if (find(name) >= 0) throw std::invalid_argument("ocp::VariableSet: duplicate component '" + name + "'");
+  if (find(name) >= 0)
+    throw std::invalid_argument("ocp::VariableSet: duplicate component '" + name + "'");
   if (std::isnan(lower) || std::isnan(upper) || std::isnan(guess))
-    throw std::invalid_argument("ocp::VariableSet: component '" + name + "' has a NaN bound or guess");
+    throw std::invalid_argument("ocp::VariableSet: component '" + name +
+                                "' has a NaN bound or guess");
   if (lower > upper)
-    throw std::invalid_argument("ocp::VariableSet: component '" + name + "' has lower bound " + std::to_string(lower) +
-                                " > upper bound " + std::to_string(upper));
+    throw std::invalid_argument("ocp::VariableSet: component '" + name + "' has lower bound " +
+                                std::to_string(lower) + " > upper bound " + std::to_string(upper));
   components_.push_back({std::move(name), lower, upper, guess});
   return size() - 1;
 }
 
-int VariableSet::add_vector(const std::string& base, int n, double lower, double upper, double guess) {
+int VariableSet::add_vector(const std::string& base, int n, double lower, double upper,
+                            double guess) {
   const int first = size();
   for (int i = 0; i < n; ++i) add(base + "[" + std::to_string(i) + "]", lower, upper, guess);
   return first;
@@ -39,7 +42,9 @@ int VariableSet::find(std::string_view name) const {
 
 int VariableSet::index(std::string_view name) const {
   int i = find(name);
-  if (i < 0) throw std::out_of_range("unknown variable '" + std::string(name) + "'; known: " + list(components_));
+  if (i < 0)
+    throw std::out_of_range("unknown variable '" + std::string(name) +
+                            "'; known: " + list(components_));
   return i;
 }
 
@@ -49,7 +54,9 @@ std::vector<int> VariableSet::indices(std::string_view name) const {
   const std::string prefix = std::string(name) + "[";
   for (int i = 0; i < size(); ++i)
     if (components_[i].name.rfind(prefix, 0) == 0) idx.push_back(i);
-  if (idx.empty()) throw std::out_of_range("unknown variable '" + std::string(name) + "'; known: " + list(components_));
+  if (idx.empty())
+    throw std::out_of_range("unknown variable '" + std::string(name) +
+                            "'; known: " + list(components_));
   return idx;
 }
 

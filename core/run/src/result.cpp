@@ -13,7 +13,9 @@ namespace belay::run {
 namespace {
 using nlohmann::json;
 
-json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+json finite_or_null(double v) {
+  return std::isfinite(v) ? json(v) : json(nullptr);
+}
 
 json vec(std::span<const double> v) {
   json a = json::array();
@@ -21,8 +23,8 @@ json vec(std::span<const double> v) {
   return a;
 }
 
-void write_csv(const std::filesystem::path& file, const std::vector<double>& time, const std::vector<std::string>& names,
-               const Eigen::MatrixXd& m) {
+void write_csv(const std::filesystem::path& file, const std::vector<double>& time,
+               const std::vector<std::string>& names, const Eigen::MatrixXd& m) {
   std::ofstream os(file);
   if (!os) throw std::runtime_error("cannot write " + file.string());
   os << std::setprecision(17) << "time";
@@ -63,7 +65,11 @@ json result_json(const Setup& setup, ocp::Discretization& disc, const nlp::Resul
   j["config_file"] = setup.file.string();
   json plugins = json::array();
   for (const auto& p : setup.plugins)
-    plugins.push_back({{"role", p.role}, {"kind", p.kind}, {"name", p.name}, {"version", p.version}, {"path", p.path}});
+    plugins.push_back({{"role", p.role},
+                       {"kind", p.kind},
+                       {"name", p.name},
+                       {"version", p.version},
+                       {"path", p.path}});
   j["plugins"] = plugins;
 
   const nlp::Stats& st = result.stats;
@@ -88,18 +94,21 @@ json result_json(const Setup& setup, ocp::Discretization& disc, const nlp::Resul
   json states = json::object(), controls = json::object(), params = json::object();
   for (std::size_t i = 0; i < t.state_names.size(); ++i) {
     Eigen::VectorXd row = t.x.row(static_cast<Eigen::Index>(i));
-    states[t.state_names[i]] = vec(std::span<const double>(row.data(), static_cast<std::size_t>(row.size())));
+    states[t.state_names[i]] =
+        vec(std::span<const double>(row.data(), static_cast<std::size_t>(row.size())));
   }
   for (std::size_t i = 0; i < t.control_names.size(); ++i) {
     Eigen::VectorXd row = t.u.row(static_cast<Eigen::Index>(i));
-    controls[t.control_names[i]] = vec(std::span<const double>(row.data(), static_cast<std::size_t>(row.size())));
+    controls[t.control_names[i]] =
+        vec(std::span<const double>(row.data(), static_cast<std::size_t>(row.size())));
   }
   for (std::size_t i = 0; i < t.parameter_names.size(); ++i)
     params[t.parameter_names[i]] = finite_or_null(t.p[static_cast<Eigen::Index>(i)]);
   j["states"] = states;
   j["controls"] = controls;
   j["parameters"] = params;
-  j["multipliers"] = {{"constraints", vec(result.solution.lam_g)}, {"bounds", vec(result.solution.lam_x)}};
+  j["multipliers"] = {{"constraints", vec(result.solution.lam_g)},
+                      {"bounds", vec(result.solution.lam_x)}};
   j["decision_vector"] = vec(result.solution.x);
   return j;
 }

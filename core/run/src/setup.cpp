@@ -21,7 +21,8 @@ namespace {
 Schema plugin_schema(bool required = true) {
   Option plugin = Option::string("plugin").doc("Name of the plugin");
   if (required) plugin.required();
-  return Schema{plugin, Option::any("options").doc("The plugin's options (validated against its own schema)")};
+  return Schema{plugin, Option::any("options").doc(
+                            "The plugin's options (validated against its own schema)")};
 }
 
 Schema variable_schema() {
@@ -34,20 +35,26 @@ Schema variable_schema() {
 Schema problem_schema() {
   Schema horizon{
       Option::integer("intervals").required().min(1).doc("Number of intervals N (N+1 nodes)"),
-      Option::enumeration("time", {"fixed", "free", "per_interval"}).default_value("fixed").doc("How time is discretised"),
+      Option::enumeration("time", {"fixed", "free", "per_interval"})
+          .default_value("fixed")
+          .doc("How time is discretised"),
       Option::real("T").min(0).doc("fixed: the horizon [s]; free: its guess"),
       Option::interval("T_bounds").doc("free: bounds of T, T > 0"),
       Option::interval("dt_bounds").doc("per_interval: bounds of every dt, dt > 0"),
-      Option::real("dt_guess").doc("per_interval: initial guess of every dt (default: the lower bound)")};
-  Schema span{Option::string("action").doc("One action"),
-              Option::string_vector("actions").doc("A phase: actions in order, each for `intervals`"),
-              Option::integer("intervals").required().min(1).doc("Intervals per action"),
-              Option::integer("repeat").default_value(1).min(1).doc("How many times the phase repeats")};
+      Option::real("dt_guess")
+          .doc("per_interval: initial guess of every dt (default: the lower bound)")};
+  Schema span{
+      Option::string("action").doc("One action"),
+      Option::string_vector("actions").doc("A phase: actions in order, each for `intervals`"),
+      Option::integer("intervals").required().min(1).doc("Intervals per action"),
+      Option::integer("repeat").default_value(1).min(1).doc("How many times the phase repeats")};
   Schema state_guess{Option::real_vector("from").doc("State at the first node"),
                      Option::real_vector("to").doc("State at the last node (linear in between)")};
-  Schema control_guess{Option::real_vector("value").doc("Controls on every interval"),
-                       Option::real_vector("from").doc("Controls on the first interval"),
-                       Option::real_vector("to").doc("Controls at the last node: interval k takes the line's value at node k")};
+  Schema control_guess{
+      Option::real_vector("value").doc("Controls on every interval"),
+      Option::real_vector("from").doc("Controls on the first interval"),
+      Option::real_vector("to").doc(
+          "Controls at the last node: interval k takes the line's value at node k")};
   Schema guess{Option::map("states", state_guess), Option::map("controls", control_guess)};
   return Schema{Option::map("model", plugin_schema()).required().doc("The model plugin"),
                 Option::map("horizon", horizon).required(),
@@ -67,7 +74,9 @@ namespace {
 // Applies {name: {lower, upper, guess}} overrides to a variable set.
 void apply_variables(const config::Node* node, const std::string& key, ocp::VariableSet& set) {
   if (!node || node->is_null()) return;
-  if (!node->is_map()) throw ConfigError(node->location(), key, "expected a map of variable names, got " + node->describe());
+  if (!node->is_map())
+    throw ConfigError(node->location(), key,
+                      "expected a map of variable names, got " + node->describe());
   for (const auto& entry : node->entries()) {
     const std::string path = config::join_key(key, entry.key);
     std::vector<int> idx;
@@ -82,18 +91,22 @@ void apply_variables(const config::Node* node, const std::string& key, ocp::Vari
       if (o.has("lower")) c.lower = o.get<double>("lower");
       if (o.has("upper")) c.upper = o.get<double>("upper");
       if (o.has("guess")) c.guess = o.get<double>("guess");
-      if (c.lower > c.upper) throw o.error("lower", "lower bound " + std::to_string(c.lower) + " > upper bound " +
-                                                       std::to_string(c.upper) + " for '" + c.name + "'");
+      if (c.lower > c.upper)
+        throw o.error("lower", "lower bound " + std::to_string(c.lower) + " > upper bound " +
+                                   std::to_string(c.upper) + " for '" + c.name + "'");
     }
   }
 }
 
 template <class T>
-std::shared_ptr<T> create(plugin::Registry& registry, const Options& section, const std::string& role,
-                          std::vector<PluginUse>& uses) {
-  if (!section.has("plugin")) throw section.error("plugin", "missing required key 'plugin' (the name of the " + std::string(T::plugin_kind) + " plugin)");
+std::shared_ptr<T> create(plugin::Registry& registry, const Options& section,
+                          const std::string& role, std::vector<PluginUse>& uses) {
+  if (!section.has("plugin"))
+    throw section.error("plugin", "missing required key 'plugin' (the name of the " +
+                                      std::string(T::plugin_kind) + " plugin)");
   const std::string name = section.get<std::string>("plugin");
-  config::Node options = section.has("options") ? section.get<config::Node>("options") : config::Node{};
+  config::Node options =
+      section.has("options") ? section.get<config::Node>("options") : config::Node{};
   try {
     const plugin::PluginInfo& info = registry.find(T::plugin_kind, name);
     auto object = registry.create<T>(T::plugin_kind, name, options, section.path("options"));
@@ -147,7 +160,8 @@ Setup build_setup(config::Node document, plugin::Registry& registry) {
     hz.dt_min = b.lower;
     hz.dt_max = b.upper;
     hz.dt_guess = h.get_or<double>("dt_guess", b.lower);
-    if (hz.dt_guess < b.lower || hz.dt_guess > b.upper) throw h.error("dt_guess", "outside dt_bounds");
+    if (hz.dt_guess < b.lower || hz.dt_guess > b.upper)
+      throw h.error("dt_guess", "outside dt_bounds");
   }
   p.set_horizon(hz);
 
@@ -157,14 +171,16 @@ Setup build_setup(config::Node document, plugin::Registry& registry) {
     for (const Options& span : top.get<std::vector<Options>>("schedule")) {
       const bool one = span.has("action"), many = span.has("actions");
       if (one == many) throw span.error("action", "give exactly one of 'action' or 'actions'");
-      std::vector<std::string> actions = one ? std::vector<std::string>{span.get<std::string>("action")}
-                                             : span.get<std::vector<std::string>>("actions");
+      std::vector<std::string> actions =
+          one ? std::vector<std::string>{span.get<std::string>("action")}
+              : span.get<std::vector<std::string>>("actions");
       if (actions.empty()) throw span.error("actions", "is empty");
       for (int r = 0; r < span.get<int>("repeat"); ++r)
         for (const auto& a : actions) sched.append(a, span.get<int>("intervals"));
     }
     if (sched.intervals() != hz.intervals)
-      throw top.error("schedule", "covers " + std::to_string(sched.intervals()) + " intervals, the horizon has " +
+      throw top.error("schedule", "covers " + std::to_string(sched.intervals()) +
+                                      " intervals, the horizon has " +
                                       std::to_string(hz.intervals));
     p.set_schedule(sched);
   }
@@ -184,10 +200,12 @@ Setup build_setup(config::Node document, plugin::Registry& registry) {
       for (int i = 0; i < nx; ++i) from[i] = p.states()[i].guess;
       if (gs.has("from")) from = gs.get<std::vector<double>>("from");
       if (static_cast<int>(from.size()) != nx)
-        throw gs.error("from", "has " + std::to_string(from.size()) + " entries, the model has " + std::to_string(nx) + " states");
+        throw gs.error("from", "has " + std::to_string(from.size()) + " entries, the model has " +
+                                   std::to_string(nx) + " states");
       to = gs.has("to") ? gs.get<std::vector<double>>("to") : from;
       if (static_cast<int>(to.size()) != nx)
-        throw gs.error("to", "has " + std::to_string(to.size()) + " entries, the model has " + std::to_string(nx) + " states");
+        throw gs.error("to", "has " + std::to_string(to.size()) + " entries, the model has " +
+                                 std::to_string(nx) + " states");
       for (int k = 0; k <= n; ++k) {
         std::vector<double> row(nx);
         const double t = static_cast<double>(k) / n;
@@ -200,7 +218,8 @@ Setup build_setup(config::Node document, plugin::Registry& registry) {
       auto sized = [&](const char* key) {
         auto v = gc.get<std::vector<double>>(key);
         if (static_cast<int>(v.size()) != nu)
-          throw gc.error(key, "has " + std::to_string(v.size()) + " entries, the model has " + std::to_string(nu) + " controls");
+          throw gc.error(key, "has " + std::to_string(v.size()) + " entries, the model has " +
+                                  std::to_string(nu) + " controls");
         return v;
       };
       if (gc.has("value") && (gc.has("from") || gc.has("to")))
@@ -235,11 +254,14 @@ Setup build_setup(config::Node document, plugin::Registry& registry) {
   }
 
   // Transcription, integrator, solver.
-  s.transcription = create<ocp::Transcription>(registry, top.get<Options>("transcription"), "transcription", s.plugins);
+  s.transcription = create<ocp::Transcription>(registry, top.get<Options>("transcription"),
+                                               "transcription", s.plugins);
   // Optional sections: present in the document, not merely defaulted by the schema.
   if (document.find("integrator"))
-    s.integrator = create<ocp::Integrator>(registry, top.get<Options>("integrator"), "integrator", s.plugins);
-  if (document.find("solver")) s.solver = create<nlp::Solver>(registry, top.get<Options>("solver"), "solver", s.plugins);
+    s.integrator =
+        create<ocp::Integrator>(registry, top.get<Options>("integrator"), "integrator", s.plugins);
+  if (document.find("solver"))
+    s.solver = create<nlp::Solver>(registry, top.get<Options>("solver"), "solver", s.plugins);
 
   try {
     p.validate();

@@ -126,17 +126,39 @@ void run(const Program& p, const double* const* in, double* const* out, double* 
   for (const Instr& I : p.code) {
     const std::uint32_t d = I.d, a = I.a, b = I.b, c = I.c;
     switch (I.code) {
-      case static_cast<std::uint8_t>(Op::Symbol): w[d] = in[a] ? in[a][b] : 0.0; break;
-      case static_cast<std::uint8_t>(Op::Add): w[d] = w[a] + w[b]; break;
-      case static_cast<std::uint8_t>(Op::Sub): w[d] = w[a] - w[b]; break;
-      case static_cast<std::uint8_t>(Op::Mul): w[d] = w[a] * w[b]; break;
-      case static_cast<std::uint8_t>(Op::Div): w[d] = w[a] / w[b]; break;
-      case static_cast<std::uint8_t>(Op::Neg): w[d] = -w[a]; break;
-      case static_cast<std::uint8_t>(Op::Sq): w[d] = w[a] * w[a]; break;
-      case static_cast<std::uint8_t>(Op::Sqrt): w[d] = std::sqrt(w[a]); break;
-      case static_cast<std::uint8_t>(Op::Sin): w[d] = std::sin(w[a]); break;
-      case static_cast<std::uint8_t>(Op::Cos): w[d] = std::cos(w[a]); break;
-      case static_cast<std::uint8_t>(Op::IfElse): w[d] = w[a] != 0 ? w[b] : w[c]; break;
+      case static_cast<std::uint8_t>(Op::Symbol):
+        w[d] = in[a] ? in[a][b] : 0.0;
+        break;
+      case static_cast<std::uint8_t>(Op::Add):
+        w[d] = w[a] + w[b];
+        break;
+      case static_cast<std::uint8_t>(Op::Sub):
+        w[d] = w[a] - w[b];
+        break;
+      case static_cast<std::uint8_t>(Op::Mul):
+        w[d] = w[a] * w[b];
+        break;
+      case static_cast<std::uint8_t>(Op::Div):
+        w[d] = w[a] / w[b];
+        break;
+      case static_cast<std::uint8_t>(Op::Neg):
+        w[d] = -w[a];
+        break;
+      case static_cast<std::uint8_t>(Op::Sq):
+        w[d] = w[a] * w[a];
+        break;
+      case static_cast<std::uint8_t>(Op::Sqrt):
+        w[d] = std::sqrt(w[a]);
+        break;
+      case static_cast<std::uint8_t>(Op::Sin):
+        w[d] = std::sin(w[a]);
+        break;
+      case static_cast<std::uint8_t>(Op::Cos):
+        w[d] = std::cos(w[a]);
+        break;
+      case static_cast<std::uint8_t>(Op::IfElse):
+        w[d] = w[a] != 0 ? w[b] : w[c];
+        break;
       case kMulAdd: {
         const double m = w[a] * w[b];
         w[d] = m + w[c];
@@ -155,7 +177,9 @@ void run(const Program& p, const double* const* in, double* const* out, double* 
       case kStore:
         if (double* o = out[a]) o[b] = w[c];
         break;
-      default: w[d] = apply(static_cast<Op>(I.code), w[a], w[b], w[c]); break;
+      default:
+        w[d] = apply(static_cast<Op>(I.code), w[a], w[b], w[c]);
+        break;
     }
   }
 }

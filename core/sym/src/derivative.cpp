@@ -27,10 +27,14 @@ Expr partial(Node* v, int i) {
   const Expr b = arity(v->op) > 1 ? Expr(v->dep[1]) : Expr();
   const Expr self(v);
   switch (v->op) {
-    case Op::Add: return 1.0;
-    case Op::Sub: return i == 0 ? Expr(1.0) : Expr(-1.0);
-    case Op::Mul: return i == 0 ? b : a;
-    case Op::Div: return i == 0 ? 1.0 / b : -self / b;
+    case Op::Add:
+      return 1.0;
+    case Op::Sub:
+      return i == 0 ? Expr(1.0) : Expr(-1.0);
+    case Op::Mul:
+      return i == 0 ? b : a;
+    case Op::Div:
+      return i == 0 ? 1.0 / b : -self / b;
     case Op::Pow:
       if (i == 0) return b * pow(a, b - 1.0);
       return self * log(a);
@@ -38,25 +42,41 @@ Expr partial(Node* v, int i) {
       Expr r2 = sq(a) + sq(b);
       return i == 0 ? b / r2 : -a / r2;
     }
-    case Op::Fmin: return i == 0 ? (a <= b) : (b < a);
-    case Op::Fmax: return i == 0 ? (b <= a) : (a < b);
-    case Op::Neg: return -1.0;
-    case Op::Sq: return 2.0 * a;
-    case Op::Sqrt: return 0.5 / self;
-    case Op::Sin: return cos(a);
-    case Op::Cos: return -sin(a);
-    case Op::Tan: return 1.0 + sq(self);
-    case Op::Asin: return 1.0 / sqrt(1.0 - sq(a));
-    case Op::Acos: return -1.0 / sqrt(1.0 - sq(a));
-    case Op::Atan: return 1.0 / (1.0 + sq(a));
-    case Op::Exp: return self;
-    case Op::Log: return 1.0 / a;
-    case Op::Abs: return sign(a);
-    case Op::Tanh: return 1.0 - sq(self);
+    case Op::Fmin:
+      return i == 0 ? (a <= b) : (b < a);
+    case Op::Fmax:
+      return i == 0 ? (b <= a) : (a < b);
+    case Op::Neg:
+      return -1.0;
+    case Op::Sq:
+      return 2.0 * a;
+    case Op::Sqrt:
+      return 0.5 / self;
+    case Op::Sin:
+      return cos(a);
+    case Op::Cos:
+      return -sin(a);
+    case Op::Tan:
+      return 1.0 + sq(self);
+    case Op::Asin:
+      return 1.0 / sqrt(1.0 - sq(a));
+    case Op::Acos:
+      return -1.0 / sqrt(1.0 - sq(a));
+    case Op::Atan:
+      return 1.0 / (1.0 + sq(a));
+    case Op::Exp:
+      return self;
+    case Op::Log:
+      return 1.0 / a;
+    case Op::Abs:
+      return sign(a);
+    case Op::Tanh:
+      return 1.0 - sq(self);
     case Op::IfElse:
       if (i == 0) return 0.0;
       return i == 1 ? (a != 0.0) : (a == 0.0);
-    default: return 0.0;  // comparisons, logic, sign: piecewise constant
+    default:
+      return 0.0;  // comparisons, logic, sign: piecewise constant
   }
 }
 
@@ -64,12 +84,14 @@ void check_symbols(const std::vector<Node*>& x, const std::string& context) {
   NodeMap seen(x.size());
   for (std::size_t j = 0; j < x.size(); ++j) {
     if (x[j]->op != Op::Symbol) {
-      throw std::invalid_argument(context + ": entry " + std::to_string(j) + " ('" + Expr(x[j]).str() +
-                                  "') is not a pure symbol; can only differentiate with respect to symbols");
+      throw std::invalid_argument(
+          context + ": entry " + std::to_string(j) + " ('" + Expr(x[j]).str() +
+          "') is not a pure symbol; can only differentiate with respect to symbols");
     }
     if (seen.insert(x[j], static_cast<int>(j)) != static_cast<int>(j)) {
-      throw std::invalid_argument(context + ": symbol '" + *x[j]->name + "' appears twice (entries " +
-                                  std::to_string(seen.get(x[j])) + " and " + std::to_string(j) + ")");
+      throw std::invalid_argument(context + ": symbol '" + *x[j]->name +
+                                  "' appears twice (entries " + std::to_string(seen.get(x[j])) +
+                                  " and " + std::to_string(j) + ")");
     }
   }
 }
@@ -109,7 +131,8 @@ void erase_out(Vertex& p, int s) {
 namespace {
 // One elimination run; ties in Markowitz cost go to the earlier vertex
 // (forward-leaning) or to the later one (reverse-leaning).
-std::vector<Entry> eliminate(const std::vector<Expr>& f, const std::vector<Node*>& x, bool ties_to_later) {
+std::vector<Entry> eliminate(const std::vector<Expr>& f, const std::vector<Node*>& x,
+                             bool ties_to_later) {
   const int n = static_cast<int>(x.size());
   const int m = static_cast<int>(f.size());
   std::vector<Node*> roots;
@@ -166,7 +189,8 @@ std::vector<Entry> eliminate(const std::vector<Expr>& f, const std::vector<Node*
   std::priority_queue<Item, std::vector<Item>, std::greater<>> heap;
   const std::int64_t tie = ties_to_later ? -1 : 1;
   auto cost = [&](int v) -> std::int64_t {
-    const auto markowitz = static_cast<std::int64_t>(g[v].in.size()) * static_cast<std::int64_t>(g[v].out.size());
+    const auto markowitz =
+        static_cast<std::int64_t>(g[v].in.size()) * static_cast<std::int64_t>(g[v].out.size());
     return markowitz * (std::int64_t{1} << 32) + tie * v;
   };
   for (int v = n; v < first_sink; ++v) heap.emplace(cost(v), v);

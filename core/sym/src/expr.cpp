@@ -14,7 +14,8 @@ using detail::Node;
 int arity(Op op) {
   switch (op) {
     case Op::Const:
-    case Op::Symbol: return 0;
+    case Op::Symbol:
+      return 0;
     case Op::Add:
     case Op::Sub:
     case Op::Mul:
@@ -28,55 +29,96 @@ int arity(Op op) {
     case Op::Eq:
     case Op::Ne:
     case Op::And:
-    case Op::Or: return 2;
-    case Op::IfElse: return 3;
-    default: return 1;
+    case Op::Or:
+      return 2;
+    case Op::IfElse:
+      return 3;
+    default:
+      return 1;
   }
 }
 
 const char* op_name(Op op) {
   switch (op) {
-    case Op::Const: return "const";
-    case Op::Symbol: return "symbol";
-    case Op::Add: return "add";
-    case Op::Sub: return "sub";
-    case Op::Mul: return "mul";
-    case Op::Div: return "div";
-    case Op::Pow: return "pow";
-    case Op::Atan2: return "atan2";
-    case Op::Fmin: return "fmin";
-    case Op::Fmax: return "fmax";
-    case Op::Lt: return "lt";
-    case Op::Le: return "le";
-    case Op::Eq: return "eq";
-    case Op::Ne: return "ne";
-    case Op::And: return "and";
-    case Op::Or: return "or";
-    case Op::Neg: return "neg";
-    case Op::Sq: return "sq";
-    case Op::Sqrt: return "sqrt";
-    case Op::Sin: return "sin";
-    case Op::Cos: return "cos";
-    case Op::Tan: return "tan";
-    case Op::Asin: return "asin";
-    case Op::Acos: return "acos";
-    case Op::Atan: return "atan";
-    case Op::Exp: return "exp";
-    case Op::Log: return "log";
-    case Op::Abs: return "abs";
-    case Op::Tanh: return "tanh";
-    case Op::Sign: return "sign";
-    case Op::Not: return "not";
-    case Op::IfElse: return "if_else";
+    case Op::Const:
+      return "const";
+    case Op::Symbol:
+      return "symbol";
+    case Op::Add:
+      return "add";
+    case Op::Sub:
+      return "sub";
+    case Op::Mul:
+      return "mul";
+    case Op::Div:
+      return "div";
+    case Op::Pow:
+      return "pow";
+    case Op::Atan2:
+      return "atan2";
+    case Op::Fmin:
+      return "fmin";
+    case Op::Fmax:
+      return "fmax";
+    case Op::Lt:
+      return "lt";
+    case Op::Le:
+      return "le";
+    case Op::Eq:
+      return "eq";
+    case Op::Ne:
+      return "ne";
+    case Op::And:
+      return "and";
+    case Op::Or:
+      return "or";
+    case Op::Neg:
+      return "neg";
+    case Op::Sq:
+      return "sq";
+    case Op::Sqrt:
+      return "sqrt";
+    case Op::Sin:
+      return "sin";
+    case Op::Cos:
+      return "cos";
+    case Op::Tan:
+      return "tan";
+    case Op::Asin:
+      return "asin";
+    case Op::Acos:
+      return "acos";
+    case Op::Atan:
+      return "atan";
+    case Op::Exp:
+      return "exp";
+    case Op::Log:
+      return "log";
+    case Op::Abs:
+      return "abs";
+    case Op::Tanh:
+      return "tanh";
+    case Op::Sign:
+      return "sign";
+    case Op::Not:
+      return "not";
+    case Op::IfElse:
+      return "if_else";
   }
   return "?";
 }
 
 // ---- handle ----
 Expr::Expr() noexcept : node_(detail::zero_node()) {}
-Expr::Expr(Node* node) noexcept : node_(node) { detail::retain(node_); }
-Expr::Expr(const Expr& other) noexcept : node_(other.node_) { detail::retain(node_); }
-Expr::Expr(Expr&& other) noexcept : node_(other.node_) { other.node_ = detail::zero_node(); }
+Expr::Expr(Node* node) noexcept : node_(node) {
+  detail::retain(node_);
+}
+Expr::Expr(const Expr& other) noexcept : node_(other.node_) {
+  detail::retain(node_);
+}
+Expr::Expr(Expr&& other) noexcept : node_(other.node_) {
+  other.node_ = detail::zero_node();
+}
 Expr& Expr::operator=(const Expr& other) noexcept {
   detail::retain(other.node_);
   detail::release(node_);
@@ -91,7 +133,9 @@ Expr& Expr::operator=(Expr&& other) noexcept {
   }
   return *this;
 }
-Expr::~Expr() { detail::release(node_); }
+Expr::~Expr() {
+  detail::release(node_);
+}
 
 namespace {
 // Adopts a node that already carries a reference for us.
@@ -102,26 +146,42 @@ Expr adopt(Node* n) {
 }
 }  // namespace
 
-Expr Expr::constant(double value) { return adopt(detail::intern_constant(value)); }
-Expr Expr::symbol(const std::string& name) { return adopt(detail::new_symbol(name)); }
+Expr Expr::constant(double value) {
+  return adopt(detail::intern_constant(value));
+}
+Expr Expr::symbol(const std::string& name) {
+  return adopt(detail::new_symbol(name));
+}
 
-Op Expr::op() const noexcept { return node_->op; }
-bool Expr::is_zero() const noexcept { return detail::is_const(node_, 0.0); }
-bool Expr::is_one() const noexcept { return detail::is_const(node_, 1.0); }
+Op Expr::op() const noexcept {
+  return node_->op;
+}
+bool Expr::is_zero() const noexcept {
+  return detail::is_const(node_, 0.0);
+}
+bool Expr::is_one() const noexcept {
+  return detail::is_const(node_, 1.0);
+}
 double Expr::value() const {
-  if (node_->op != Op::Const) throw std::logic_error("sym::Expr::value(): '" + str() + "' is not a constant");
+  if (node_->op != Op::Const)
+    throw std::logic_error("sym::Expr::value(): '" + str() + "' is not a constant");
   return node_->value;
 }
 const std::string& Expr::name() const {
-  if (node_->op != Op::Symbol) throw std::logic_error("sym::Expr::name(): '" + str() + "' is not a symbol");
+  if (node_->op != Op::Symbol)
+    throw std::logic_error("sym::Expr::name(): '" + str() + "' is not a symbol");
   return *node_->name;
 }
-int Expr::n_deps() const noexcept { return arity(node_->op); }
+int Expr::n_deps() const noexcept {
+  return arity(node_->op);
+}
 Expr Expr::dep(int i) const {
   if (i < 0 || i >= n_deps()) throw std::out_of_range("sym::Expr::dep: index out of range");
   return Expr(node_->dep[i]);
 }
-std::uint64_t Expr::id() const noexcept { return node_->id; }
+std::uint64_t Expr::id() const noexcept {
+  return node_->id;
+}
 
 Expr::operator bool() const {
   if (node_->op != Op::Const) {
@@ -131,10 +191,18 @@ Expr::operator bool() const {
   return node_->value != 0.0;
 }
 
-Expr& Expr::operator+=(const Expr& b) { return *this = *this + b; }
-Expr& Expr::operator-=(const Expr& b) { return *this = *this - b; }
-Expr& Expr::operator*=(const Expr& b) { return *this = *this * b; }
-Expr& Expr::operator/=(const Expr& b) { return *this = *this / b; }
+Expr& Expr::operator+=(const Expr& b) {
+  return *this = *this + b;
+}
+Expr& Expr::operator-=(const Expr& b) {
+  return *this = *this - b;
+}
+Expr& Expr::operator*=(const Expr& b) {
+  return *this = *this * b;
+}
+Expr& Expr::operator/=(const Expr& b) {
+  return *this = *this / b;
+}
 
 // ---- printing ----
 namespace {
@@ -146,23 +214,49 @@ void print(std::ostream& os, const Node* n, int depth, int& budget) {
     return;
   }
   switch (n->op) {
-    case Op::Const: os << n->value; return;
-    case Op::Symbol: os << *n->name; return;
-    default: break;
+    case Op::Const:
+      os << n->value;
+      return;
+    case Op::Symbol:
+      os << *n->name;
+      return;
+    default:
+      break;
   }
   const char* infix = nullptr;
   switch (n->op) {
-    case Op::Add: infix = "+"; break;
-    case Op::Sub: infix = "-"; break;
-    case Op::Mul: infix = "*"; break;
-    case Op::Div: infix = "/"; break;
-    case Op::Lt: infix = "<"; break;
-    case Op::Le: infix = "<="; break;
-    case Op::Eq: infix = "=="; break;
-    case Op::Ne: infix = "!="; break;
-    case Op::And: infix = "&&"; break;
-    case Op::Or: infix = "||"; break;
-    default: break;
+    case Op::Add:
+      infix = "+";
+      break;
+    case Op::Sub:
+      infix = "-";
+      break;
+    case Op::Mul:
+      infix = "*";
+      break;
+    case Op::Div:
+      infix = "/";
+      break;
+    case Op::Lt:
+      infix = "<";
+      break;
+    case Op::Le:
+      infix = "<=";
+      break;
+    case Op::Eq:
+      infix = "==";
+      break;
+    case Op::Ne:
+      infix = "!=";
+      break;
+    case Op::And:
+      infix = "&&";
+      break;
+    case Op::Or:
+      infix = "||";
+      break;
+    default:
+      break;
   }
   if (infix) {
     os << '(';
@@ -194,18 +288,23 @@ std::string Expr::str() const {
   print(os, node_, 0, budget);
   return os.str();
 }
-std::ostream& operator<<(std::ostream& os, const Expr& e) { return os << e.str(); }
+std::ostream& operator<<(std::ostream& os, const Expr& e) {
+  return os << e.str();
+}
 
 // ---- construction with simplification ----
 namespace {
 Expr node3(Op op, const Expr& a, const Expr& b, const Expr& c) {
   return adopt(detail::intern(op, a.node(), b.node(), c.node()));
 }
-bool is_c(const Expr& e, double v) { return detail::is_const(e.node(), v); }
+bool is_c(const Expr& e, double v) {
+  return detail::is_const(e.node(), v);
+}
 }  // namespace
 
 Expr make(Op op, const Expr& a) {
-  if (arity(op) != 1) throw std::invalid_argument(std::string("sym::make: ") + op_name(op) + " is not unary");
+  if (arity(op) != 1)
+    throw std::invalid_argument(std::string("sym::make: ") + op_name(op) + " is not unary");
   Node* x = a.node();
   if (x->op == Op::Const) return Expr::constant(detail::apply(op, x->value, 0, 0));
   switch (op) {
@@ -229,13 +328,15 @@ Expr make(Op op, const Expr& a) {
     case Op::Log:
       if (x->op == Op::Exp) return Expr(x->dep[0]);
       break;
-    default: break;
+    default:
+      break;
   }
   return adopt(detail::intern(op, x, nullptr, nullptr));
 }
 
 Expr make(Op op, const Expr& a0, const Expr& b0) {
-  if (arity(op) != 2) throw std::invalid_argument(std::string("sym::make: ") + op_name(op) + " is not binary");
+  if (arity(op) != 2)
+    throw std::invalid_argument(std::string("sym::make: ") + op_name(op) + " is not binary");
   Node* x = a0.node();
   Node* y = b0.node();
   const bool xc = x->op == Op::Const, yc = y->op == Op::Const;
@@ -262,7 +363,8 @@ Expr make(Op op, const Expr& a0, const Expr& b0) {
       if (is_c(a, -1)) return make(Op::Neg, b);
       if (is_c(b, -1)) return make(Op::Neg, a);
       if (x == y) return make(Op::Sq, a);
-      if (x->op == Op::Neg && y->op == Op::Neg) return make(Op::Mul, Expr(x->dep[0]), Expr(y->dep[0]));
+      if (x->op == Op::Neg && y->op == Op::Neg)
+        return make(Op::Mul, Expr(x->dep[0]), Expr(y->dep[0]));
       break;
     case Op::Div:
       if (is_c(a, 0)) return Expr();
@@ -297,7 +399,8 @@ Expr make(Op op, const Expr& a0, const Expr& b0) {
     case Op::Or:
       if ((xc && x->value != 0) || (yc && y->value != 0)) return Expr(1.0);
       break;
-    default: break;
+    default:
+      break;
   }
   // Canonical operand order for commutative operations, so that a+b and b+a share a node.
   if (detail::is_commutative(op) && x->id > y->id) std::swap(x, y);
@@ -305,7 +408,8 @@ Expr make(Op op, const Expr& a0, const Expr& b0) {
 }
 
 Expr make(Op op, const Expr& c, const Expr& a, const Expr& b) {
-  if (op != Op::IfElse) throw std::invalid_argument(std::string("sym::make: ") + op_name(op) + " is not ternary");
+  if (op != Op::IfElse)
+    throw std::invalid_argument(std::string("sym::make: ") + op_name(op) + " is not ternary");
   if (c.is_constant()) return c.node()->value != 0 ? a : b;
   if (a.is_same(b)) return a;
   return node3(op, c, a, b);
@@ -325,6 +429,8 @@ MatrixX symbols(const std::string& name, int rows, int cols) {
   return m;
 }
 
-std::size_t live_nodes() { return detail::live_count(); }
+std::size_t live_nodes() {
+  return detail::live_count();
+}
 
 }  // namespace belay::sym

@@ -2,14 +2,14 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <limits>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <unordered_map>
 
-#include "function_impl.hpp"
 #include "derivative.hpp"
+#include "function_impl.hpp"
 #include "graph.hpp"
 
 namespace belay::sym {
@@ -17,7 +17,8 @@ namespace belay::sym {
 using detail::Node;
 
 // ---- SparseExpr ----
-SparseExpr::SparseExpr(Sparsity sp, std::vector<Expr> nz) : sparsity(std::move(sp)), nonzeros(std::move(nz)) {
+SparseExpr::SparseExpr(Sparsity sp, std::vector<Expr> nz)
+    : sparsity(std::move(sp)), nonzeros(std::move(nz)) {
   if (static_cast<int>(nonzeros.size()) != sparsity.nnz())
     throw std::invalid_argument("sym::SparseExpr: " + std::to_string(nonzeros.size()) +
                                 " nonzeros for a pattern with " + std::to_string(sparsity.nnz()));
@@ -38,10 +39,12 @@ namespace {
 
 void check_port_names(const std::string& where, const char* kind, const std::vector<Port>& ports) {
   for (std::size_t i = 0; i < ports.size(); ++i) {
-    if (ports[i].name.empty()) throw std::invalid_argument(where + ": " + kind + " " + std::to_string(i) + " has no name");
+    if (ports[i].name.empty())
+      throw std::invalid_argument(where + ": " + kind + " " + std::to_string(i) + " has no name");
     for (std::size_t j = 0; j < i; ++j)
       if (ports[j].name == ports[i].name)
-        throw std::invalid_argument(where + ": two " + kind + "s are named '" + ports[i].name + "'");
+        throw std::invalid_argument(where + ": two " + kind + "s are named '" + ports[i].name +
+                                    "'");
   }
 }
 
@@ -60,7 +63,8 @@ std::vector<long> linear_index(const Sparsity& sp) {
 }
 
 int to_int(long v, const std::string& where) {
-  if (v > std::numeric_limits<int>::max()) throw std::length_error(where + ": dimension exceeds int range");
+  if (v > std::numeric_limits<int>::max())
+    throw std::length_error(where + ": dimension exceeds int range");
   return static_cast<int>(v);
 }
 
@@ -72,7 +76,9 @@ SparseExpr assemble(int rows, int cols, const std::vector<int>& pr, const std::v
   std::vector<Expr> nz(sp.nnz());
   for (const auto& e : entries) {
     int k = sp.find(e.row, e.col);
-    if (k < 0) throw std::logic_error("sym: derivative entry outside its structural pattern (internal error)");
+    if (k < 0)
+      throw std::logic_error(
+          "sym: derivative entry outside its structural pattern (internal error)");
     nz[k] = e.value;
   }
   return SparseExpr(std::move(sp), std::move(nz));
@@ -94,13 +100,15 @@ Function::Function(std::string name, std::vector<Port> inputs, std::vector<Port>
   std::unordered_map<const Node*, int> elem;
   for (std::size_t i = 0; i < inputs.size(); ++i) {
     if (!inputs[i].value.sparsity.is_dense())
-      throw std::invalid_argument(where + ": input '" + inputs[i].name + "' is sparse; inputs must be dense");
+      throw std::invalid_argument(where + ": input '" + inputs[i].name +
+                                  "' is sparse; inputs must be dense");
     const auto& nz = inputs[i].value.nonzeros;
     for (std::size_t j = 0; j < nz.size(); ++j) {
       Node* s = nz[j].node();
       if (s->op != Op::Symbol)
-        throw std::invalid_argument(where + ": input '" + inputs[i].name + "' entry " + std::to_string(j) + " ('" +
-                                    nz[j].str() + "') is not a pure symbol");
+        throw std::invalid_argument(where + ": input '" + inputs[i].name + "' entry " +
+                                    std::to_string(j) + " ('" + nz[j].str() +
+                                    "') is not a pure symbol");
       int prev = owner.insert(s, static_cast<int>(i));
       if (prev != static_cast<int>(i) || elem.count(s))
         throw std::invalid_argument(where + ": symbol '" + *s->name + "' is duplicated (input '" +
@@ -126,8 +134,8 @@ Function::Function(std::string name, std::vector<Port> inputs, std::vector<Port>
         detail::Topo t = detail::topo_sort(out_nodes[i]);
         if (t.index.get(v) >= 0) port = outputs[i].name;
       }
-      throw std::invalid_argument(where + ": output '" + port + "' depends on the free symbol '" + *v->name +
-                                  "', which is not an input");
+      throw std::invalid_argument(where + ": output '" + port + "' depends on the free symbol '" +
+                                  *v->name + "', which is not an input");
     }
   }
   for (const auto& p : inputs) {
@@ -146,15 +154,21 @@ Function::Function(std::string name, std::vector<Port> inputs, std::vector<Port>
   impl_ = std::move(impl);
 }
 
-const std::string& Function::name() const { return impl_->name; }
-int Function::n_in() const { return static_cast<int>(impl_->in.size()); }
-int Function::n_out() const { return static_cast<int>(impl_->out.size()); }
+const std::string& Function::name() const {
+  return impl_->name;
+}
+int Function::n_in() const {
+  return static_cast<int>(impl_->in.size());
+}
+int Function::n_out() const {
+  return static_cast<int>(impl_->out.size());
+}
 
 namespace {
 void check_index(const std::string& where, const char* kind, int i, int n) {
   if (i < 0 || i >= n)
-    throw std::out_of_range(where + ": " + kind + " index " + std::to_string(i) + " out of range (it has " +
-                            std::to_string(n) + ")");
+    throw std::out_of_range(where + ": " + kind + " index " + std::to_string(i) +
+                            " out of range (it has " + std::to_string(n) + ")");
 }
 }  // namespace
 
@@ -204,8 +218,12 @@ Sparsity Function::jac_sparsity(int out, int in) const {
 }
 
 // ---- evaluation ----
-std::size_t Function::n_work() const { return impl_->prog.n_work; }
-Function::Workspace Function::workspace() const { return Workspace{std::vector<double>(n_work(), 0.0)}; }
+std::size_t Function::n_work() const {
+  return impl_->prog.n_work;
+}
+Function::Workspace Function::workspace() const {
+  return Workspace{std::vector<double>(n_work(), 0.0)};
+}
 
 void Function::eval(const double* const* in, double* const* out, double* work) const noexcept {
   if (impl_->native) {
@@ -215,12 +233,12 @@ void Function::eval(const double* const* in, double* const* out, double* work) c
   }
 }
 
-void Function::eval(std::span<const std::span<const double>> in, std::span<const std::span<double>> out,
-                    Workspace& ws) const {
+void Function::eval(std::span<const std::span<const double>> in,
+                    std::span<const std::span<double>> out, Workspace& ws) const {
   const std::string& w = impl_->name;
   if (static_cast<int>(in.size()) != n_in())
-    throw std::invalid_argument("sym::Function '" + w + "': " + std::to_string(in.size()) + " input buffers given, " +
-                                std::to_string(n_in()) + " expected");
+    throw std::invalid_argument("sym::Function '" + w + "': " + std::to_string(in.size()) +
+                                " input buffers given, " + std::to_string(n_in()) + " expected");
   if (static_cast<int>(out.size()) != n_out())
     throw std::invalid_argument("sym::Function '" + w + "': " + std::to_string(out.size()) +
                                 " output buffers given, " + std::to_string(n_out()) + " expected");
@@ -235,21 +253,24 @@ void Function::eval(std::span<const std::span<const double>> in, std::span<const
   if (n_out() > kMaxPorts) op = (out_heap.resize(n_out()), out_heap.data());
   for (int i = 0; i < n_in(); ++i) {
     if (!in[i].empty() && static_cast<int>(in[i].size()) != nnz_in(i))
-      throw std::invalid_argument("sym::Function '" + w + "': input '" + impl_->in_names[i] + "' has " +
-                                  std::to_string(in[i].size()) + " entries, expected " + std::to_string(nnz_in(i)));
+      throw std::invalid_argument("sym::Function '" + w + "': input '" + impl_->in_names[i] +
+                                  "' has " + std::to_string(in[i].size()) + " entries, expected " +
+                                  std::to_string(nnz_in(i)));
     ip[i] = in[i].empty() ? nullptr : in[i].data();
   }
   for (int i = 0; i < n_out(); ++i) {
     if (!out[i].empty() && static_cast<int>(out[i].size()) != nnz_out(i))
-      throw std::invalid_argument("sym::Function '" + w + "': output '" + impl_->out_names[i] + "' has " +
-                                  std::to_string(out[i].size()) + " entries, expected " + std::to_string(nnz_out(i)));
+      throw std::invalid_argument("sym::Function '" + w + "': output '" + impl_->out_names[i] +
+                                  "' has " + std::to_string(out[i].size()) + " entries, expected " +
+                                  std::to_string(nnz_out(i)));
     op[i] = out[i].empty() ? nullptr : out[i].data();
   }
   if (ws.work.size() < n_work()) ws.work.resize(n_work());
   eval(ip, op, ws.work.data());
 }
 
-std::vector<std::vector<double>> Function::operator()(const std::vector<std::vector<double>>& in) const {
+std::vector<std::vector<double>> Function::operator()(
+    const std::vector<std::vector<double>>& in) const {
   std::vector<std::span<const double>> ins(in.begin(), in.end());
   std::vector<std::vector<double>> res(n_out());
   std::vector<std::span<double>> outs;
@@ -275,7 +296,8 @@ Function Function::jacobian(int out, int in) const {
   check_index(impl_->where(), "output", out, n_out());
   check_index(impl_->where(), "input", in, n_in());
   SparseExpr j = sym::jacobian(impl_->out[out], impl_->in[in]);
-  return Function("jac_" + impl_->name + "_" + impl_->out_names[out] + "_" + impl_->in_names[in], ports_of(*impl_),
+  return Function("jac_" + impl_->name + "_" + impl_->out_names[out] + "_" + impl_->in_names[in],
+                  ports_of(*impl_),
                   {{"jac_" + impl_->out_names[out] + "_" + impl_->in_names[in], std::move(j)}});
 }
 
@@ -289,15 +311,18 @@ Function Function::gradient(int out, int in) const {
   const SparseExpr& f = impl_->out[out];
   if (f.sparsity.numel() != 1)
     throw std::invalid_argument(impl_->where() + ": gradient of output '" + impl_->out_names[out] +
-                                "' needs a scalar, it is " + std::to_string(f.rows()) + "x" + std::to_string(f.cols()));
+                                "' needs a scalar, it is " + std::to_string(f.rows()) + "x" +
+                                std::to_string(f.cols()));
   Expr fs = f.nnz() ? f.nonzeros[0] : Expr();
   std::vector<Expr> g = detail::gradient(fs, impl_->in_nodes(in));
   const Sparsity& sp = impl_->in[in].sparsity;
   auto li = linear_index(sp);
   VectorX dense = VectorX::Constant(to_int(sp.numel(), impl_->where()), Expr());
   for (std::size_t k = 0; k < g.size(); ++k) dense[li[k]] = g[k];
-  return Function("grad_" + impl_->name + "_" + impl_->out_names[out] + "_" + impl_->in_names[in], ports_of(*impl_),
-                  {{"grad_" + impl_->out_names[out] + "_" + impl_->in_names[in], SparseExpr(dense)}});
+  return Function(
+      "grad_" + impl_->name + "_" + impl_->out_names[out] + "_" + impl_->in_names[in],
+      ports_of(*impl_),
+      {{"grad_" + impl_->out_names[out] + "_" + impl_->in_names[in], SparseExpr(dense)}});
 }
 
 namespace {
@@ -328,16 +353,19 @@ Function Function::hessian(int out, int in) const {
   const SparseExpr& f = impl_->out[out];
   if (f.sparsity.numel() != 1)
     throw std::invalid_argument(impl_->where() + ": hessian of output '" + impl_->out_names[out] +
-                                "' needs a scalar, it is " + std::to_string(f.rows()) + "x" + std::to_string(f.cols()));
+                                "' needs a scalar, it is " + std::to_string(f.rows()) + "x" +
+                                std::to_string(f.cols()));
   Expr fs = f.nnz() ? f.nonzeros[0] : Expr();
   std::string tag = impl_->out_names[out] + "_" + impl_->in_names[in];
   return Function("hess_" + impl_->name + "_" + tag, ports_of(*impl_),
                   {{"hess_" + tag, lower_hessian(fs, impl_->in_nodes(in))}});
 }
 
-Function Function::lagrangian_hessian(const std::vector<int>& wrt, int objective, int constraints) const {
+Function Function::lagrangian_hessian(const std::vector<int>& wrt, int objective,
+                                      int constraints) const {
   const std::string where = impl_->where() + " lagrangian_hessian";
-  if (wrt.empty()) throw std::invalid_argument(where + ": no inputs to differentiate with respect to");
+  if (wrt.empty())
+    throw std::invalid_argument(where + ": no inputs to differentiate with respect to");
   std::vector<Node*> x;
   for (int i : wrt) {
     check_index(where, "input", i, n_in());
@@ -348,13 +376,15 @@ Function Function::lagrangian_hessian(const std::vector<int>& wrt, int objective
   std::vector<Port> ports = ports_of(*impl_);
   for (const auto& p : ports)
     if (p.name == "sigma" || p.name == "lambda")
-      throw std::invalid_argument(where + ": input name '" + p.name + "' is reserved for the multipliers");
+      throw std::invalid_argument(where + ": input name '" + p.name +
+                                  "' is reserved for the multipliers");
   Expr L;
   if (objective >= 0) {
     check_index(where, "output", objective, n_out());
     const SparseExpr& f = impl_->out[objective];
     if (f.sparsity.numel() != 1)
-      throw std::invalid_argument(where + ": objective output '" + impl_->out_names[objective] + "' is not a scalar");
+      throw std::invalid_argument(where + ": objective output '" + impl_->out_names[objective] +
+                                  "' is not a scalar");
     Expr sigma = Expr::symbol("sigma");
     if (f.nnz()) L = sigma * f.nonzeros[0];
     ports.push_back({"sigma", SparseExpr(sigma)});
@@ -370,8 +400,12 @@ Function Function::lagrangian_hessian(const std::vector<int>& wrt, int objective
 }
 
 // ---- introspection ----
-std::size_t Function::n_instructions() const { return impl_->prog.code.size(); }
-std::size_t Function::n_nodes() const { return impl_->prog.n_ops; }
+std::size_t Function::n_instructions() const {
+  return impl_->prog.code.size();
+}
+std::size_t Function::n_nodes() const {
+  return impl_->prog.n_ops;
+}
 
 std::string Function::dump(bool instructions) const {
   std::ostringstream os;
@@ -379,13 +413,13 @@ std::string Function::dump(bool instructions) const {
   const Impl& f = *impl_;
   os << "Function " << f.name << "\n";
   for (std::size_t i = 0; i < f.in.size(); ++i)
-    os << "  input  " << i << " " << f.in_names[i] << ": " << f.in[i].rows() << "x" << f.in[i].cols() << ", nnz "
-       << f.in[i].nnz() << "\n";
+    os << "  input  " << i << " " << f.in_names[i] << ": " << f.in[i].rows() << "x"
+       << f.in[i].cols() << ", nnz " << f.in[i].nnz() << "\n";
   for (std::size_t i = 0; i < f.out.size(); ++i)
-    os << "  output " << i << " " << f.out_names[i] << ": " << f.out[i].rows() << "x" << f.out[i].cols()
-       << ", nnz " << f.out[i].nnz() << "\n";
-  os << "  instructions " << f.prog.code.size() << " (operations " << f.prog.n_ops << "), work " << f.prog.n_work
-     << " doubles (" << f.prog.consts.size() << " constants)\n";
+    os << "  output " << i << " " << f.out_names[i] << ": " << f.out[i].rows() << "x"
+       << f.out[i].cols() << ", nnz " << f.out[i].nnz() << "\n";
+  os << "  instructions " << f.prog.code.size() << " (operations " << f.prog.n_ops << "), work "
+     << f.prog.n_work << " doubles (" << f.prog.consts.size() << " constants)\n";
   if (!instructions) return os.str();
   for (const auto& I : f.prog.code) {
     os << "    ";
@@ -394,10 +428,14 @@ std::string Function::dump(bool instructions) const {
       continue;
     }
     if (I.code == detail::kMulAdd || I.code == detail::kMulSub || I.code == detail::kSubMul) {
-      const char* form = I.code == detail::kMulAdd ? "w%u = w%u*w%u + w%u" : I.code == detail::kMulSub ? "w%u = w%u*w%u - w%u" : "w%u = w%u - w%u*w%u";
+      const char* form = I.code == detail::kMulAdd   ? "w%u = w%u*w%u + w%u"
+                         : I.code == detail::kMulSub ? "w%u = w%u*w%u - w%u"
+                                                     : "w%u = w%u - w%u*w%u";
       char buf[96];
-      if (I.code == detail::kSubMul) std::snprintf(buf, sizeof buf, form, I.d, I.c, I.a, I.b);
-      else std::snprintf(buf, sizeof buf, form, I.d, I.a, I.b, I.c);
+      if (I.code == detail::kSubMul)
+        std::snprintf(buf, sizeof buf, form, I.d, I.c, I.a, I.b);
+      else
+        std::snprintf(buf, sizeof buf, form, I.d, I.a, I.b, I.c);
       os << buf << "\n";
       continue;
     }
@@ -420,15 +458,16 @@ std::string Function::dump(bool instructions) const {
 
 std::vector<SparseExpr> Function::call(const std::vector<SparseExpr>& args) const {
   if (static_cast<int>(args.size()) != n_in())
-    throw std::invalid_argument(impl_->where() + ": call with " + std::to_string(args.size()) + " arguments, " +
-                                std::to_string(n_in()) + " expected");
+    throw std::invalid_argument(impl_->where() + ": call with " + std::to_string(args.size()) +
+                                " arguments, " + std::to_string(n_in()) + " expected");
   std::vector<Expr> from, to;
   for (int i = 0; i < n_in(); ++i) {
     const SparseExpr& a = args[i];
     if (a.rows() != impl_->in[i].rows() || a.cols() != impl_->in[i].cols())
-      throw std::invalid_argument(impl_->where() + ": argument for input '" + impl_->in_names[i] + "' is " +
-                                  std::to_string(a.rows()) + "x" + std::to_string(a.cols()) + ", expected " +
-                                  std::to_string(impl_->in[i].rows()) + "x" + std::to_string(impl_->in[i].cols()));
+      throw std::invalid_argument(
+          impl_->where() + ": argument for input '" + impl_->in_names[i] + "' is " +
+          std::to_string(a.rows()) + "x" + std::to_string(a.cols()) + ", expected " +
+          std::to_string(impl_->in[i].rows()) + "x" + std::to_string(impl_->in[i].cols()));
     MatrixX ad = a.dense();
     const Sparsity& sp = impl_->in[i].sparsity;
     auto cols = sp.col_of_nz();
@@ -459,7 +498,8 @@ SparseExpr jacobian(const SparseExpr& f, const SparseExpr& x) {
     en.row = static_cast<int>(lf[en.row]);
     en.col = static_cast<int>(lx[en.col]);
   }
-  return assemble(to_int(f.sparsity.numel(), "sym::jacobian"), to_int(x.sparsity.numel(), "sym::jacobian"), r, c, e);
+  return assemble(to_int(f.sparsity.numel(), "sym::jacobian"),
+                  to_int(x.sparsity.numel(), "sym::jacobian"), r, c, e);
 }
 
 VectorX gradient(const Expr& f, const SparseExpr& x) {
@@ -472,8 +512,10 @@ VectorX gradient(const Expr& f, const SparseExpr& x) {
   return v;
 }
 
-std::vector<Expr> substitute(const std::vector<Expr>& ex, const std::vector<Expr>& from, const std::vector<Expr>& to) {
-  if (from.size() != to.size()) throw std::invalid_argument("sym::substitute: from and to differ in length");
+std::vector<Expr> substitute(const std::vector<Expr>& ex, const std::vector<Expr>& from,
+                             const std::vector<Expr>& to) {
+  if (from.size() != to.size())
+    throw std::invalid_argument("sym::substitute: from and to differ in length");
   std::vector<Node*> fn;
   for (const Expr& e : from) fn.push_back(e.node());
   detail::check_symbols(fn, "sym::substitute");

@@ -71,10 +71,18 @@ void unlink_locked(Table& t, Node* n) {
 
 }  // namespace
 
-Node* zero_node() noexcept { return &g_zero; }
-Node* one_node() noexcept { return &g_one; }
-Node* minus_one_node() noexcept { return &g_minus_one; }
-Node* two_node() noexcept { return &g_two; }
+Node* zero_node() noexcept {
+  return &g_zero;
+}
+Node* one_node() noexcept {
+  return &g_one;
+}
+Node* minus_one_node() noexcept {
+  return &g_minus_one;
+}
+Node* two_node() noexcept {
+  return &g_two;
+}
 
 void destroy(Node* n) noexcept {
   Table& t = table();
@@ -155,6 +163,8 @@ Node* new_symbol(const std::string& name) {
   return n;
 }
 
-std::size_t live_count() noexcept { return table().live.load(std::memory_order_relaxed); }
+std::size_t live_count() noexcept {
+  return table().live.load(std::memory_order_relaxed);
+}
 
 }  // namespace belay::sym::detail

@@ -19,14 +19,27 @@ struct Node {
   bool unlinked;  // removed from the table while its last owner was releasing it
   std::uint64_t id;
   Node* dep[3];
-  double value;            // Const
-  const std::string* name; // Symbol (owned)
+  double value;             // Const
+  const std::string* name;  // Symbol (owned)
 
   constexpr Node(double v, std::uint64_t node_id)
-      : refcount(1), op(Op::Const), immortal(true), unlinked(false), id(node_id),
-        dep{nullptr, nullptr, nullptr}, value(v), name(nullptr) {}
-  Node() : refcount(1), op(Op::Const), immortal(false), unlinked(false), id(0),
-           dep{nullptr, nullptr, nullptr}, value(0), name(nullptr) {}
+      : refcount(1),
+        op(Op::Const),
+        immortal(true),
+        unlinked(false),
+        id(node_id),
+        dep{nullptr, nullptr, nullptr},
+        value(v),
+        name(nullptr) {}
+  Node()
+      : refcount(1),
+        op(Op::Const),
+        immortal(false),
+        unlinked(false),
+        id(0),
+        dep{nullptr, nullptr, nullptr},
+        value(0),
+        name(nullptr) {}
 };
 
 inline void retain(Node* n) noexcept {
@@ -52,45 +65,80 @@ Node* intern_constant(double v);
 Node* new_symbol(const std::string& name);
 std::size_t live_count() noexcept;
 
-inline bool is_const(const Node* n, double v) { return n->op == Op::Const && n->value == v; }
+inline bool is_const(const Node* n, double v) {
+  return n->op == Op::Const && n->value == v;
+}
 
 // ---- numeric kernels ----
-inline double sign_of(double x) { return x > 0 ? 1.0 : (x < 0 ? -1.0 : 0.0); }
+inline double sign_of(double x) {
+  return x > 0 ? 1.0 : (x < 0 ? -1.0 : 0.0);
+}
 
 inline double apply(Op op, double a, double b, double c) {
   switch (op) {
-    case Op::Add: return a + b;
-    case Op::Sub: return a - b;
-    case Op::Mul: return a * b;
-    case Op::Div: return a / b;
-    case Op::Pow: return std::pow(a, b);
-    case Op::Atan2: return std::atan2(a, b);
-    case Op::Fmin: return std::fmin(a, b);
-    case Op::Fmax: return std::fmax(a, b);
-    case Op::Lt: return a < b ? 1.0 : 0.0;
-    case Op::Le: return a <= b ? 1.0 : 0.0;
-    case Op::Eq: return a == b ? 1.0 : 0.0;
-    case Op::Ne: return a != b ? 1.0 : 0.0;
-    case Op::And: return (a != 0 && b != 0) ? 1.0 : 0.0;
-    case Op::Or: return (a != 0 || b != 0) ? 1.0 : 0.0;
-    case Op::Neg: return -a;
-    case Op::Sq: return a * a;
-    case Op::Sqrt: return std::sqrt(a);
-    case Op::Sin: return std::sin(a);
-    case Op::Cos: return std::cos(a);
-    case Op::Tan: return std::tan(a);
-    case Op::Asin: return std::asin(a);
-    case Op::Acos: return std::acos(a);
-    case Op::Atan: return std::atan(a);
-    case Op::Exp: return std::exp(a);
-    case Op::Log: return std::log(a);
-    case Op::Abs: return std::fabs(a);
-    case Op::Tanh: return std::tanh(a);
-    case Op::Sign: return sign_of(a);
-    case Op::Not: return a == 0 ? 1.0 : 0.0;
-    case Op::IfElse: return a != 0 ? b : c;
+    case Op::Add:
+      return a + b;
+    case Op::Sub:
+      return a - b;
+    case Op::Mul:
+      return a * b;
+    case Op::Div:
+      return a / b;
+    case Op::Pow:
+      return std::pow(a, b);
+    case Op::Atan2:
+      return std::atan2(a, b);
+    case Op::Fmin:
+      return std::fmin(a, b);
+    case Op::Fmax:
+      return std::fmax(a, b);
+    case Op::Lt:
+      return a < b ? 1.0 : 0.0;
+    case Op::Le:
+      return a <= b ? 1.0 : 0.0;
+    case Op::Eq:
+      return a == b ? 1.0 : 0.0;
+    case Op::Ne:
+      return a != b ? 1.0 : 0.0;
+    case Op::And:
+      return (a != 0 && b != 0) ? 1.0 : 0.0;
+    case Op::Or:
+      return (a != 0 || b != 0) ? 1.0 : 0.0;
+    case Op::Neg:
+      return -a;
+    case Op::Sq:
+      return a * a;
+    case Op::Sqrt:
+      return std::sqrt(a);
+    case Op::Sin:
+      return std::sin(a);
+    case Op::Cos:
+      return std::cos(a);
+    case Op::Tan:
+      return std::tan(a);
+    case Op::Asin:
+      return std::asin(a);
+    case Op::Acos:
+      return std::acos(a);
+    case Op::Atan:
+      return std::atan(a);
+    case Op::Exp:
+      return std::exp(a);
+    case Op::Log:
+      return std::log(a);
+    case Op::Abs:
+      return std::fabs(a);
+    case Op::Tanh:
+      return std::tanh(a);
+    case Op::Sign:
+      return sign_of(a);
+    case Op::Not:
+      return a == 0 ? 1.0 : 0.0;
+    case Op::IfElse:
+      return a != 0 ? b : c;
     case Op::Const:
-    case Op::Symbol: break;
+    case Op::Symbol:
+      break;
   }
   return 0.0;
 }

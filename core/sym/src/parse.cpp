@@ -9,7 +9,8 @@
 namespace belay::sym {
 
 ParseError::ParseError(std::string reason, std::string formula, int column, std::string variable)
-    : std::invalid_argument(reason + " at column " + std::to_string(column) + " in '" + formula + "'"),
+    : std::invalid_argument(reason + " at column " + std::to_string(column) + " in '" + formula +
+                            "'"),
       reason_(std::move(reason)),
       formula_(std::move(formula)),
       variable_(std::move(variable)),
@@ -50,9 +51,15 @@ const std::vector<FunctionSpec>& functions() {
   return table;
 }
 
-bool ident_start(char c) { return std::isalpha(static_cast<unsigned char>(c)) || c == '_'; }
-bool ident_char(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
-bool digit(char c) { return std::isdigit(static_cast<unsigned char>(c)) != 0; }
+bool ident_start(char c) {
+  return std::isalpha(static_cast<unsigned char>(c)) || c == '_';
+}
+bool ident_char(char c) {
+  return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+}
+bool digit(char c) {
+  return std::isdigit(static_cast<unsigned char>(c)) != 0;
+}
 
 std::string describe_char(std::string_view s, std::size_t pos) {
   if (pos >= s.size()) return "the end of the formula";
@@ -75,7 +82,8 @@ class Parser {
 
  private:
   [[noreturn]] void fail(const std::string& reason) const { fail_at(reason, pos_); }
-  [[noreturn]] void fail_at(const std::string& reason, std::size_t pos, std::string variable = {}) const {
+  [[noreturn]] void fail_at(const std::string& reason, std::size_t pos,
+                            std::string variable = {}) const {
     throw ParseError(reason, std::string(s_), static_cast<int>(pos) + 1, std::move(variable));
   }
 
@@ -97,7 +105,8 @@ class Parser {
       ++pos_;
       return;
     }
-    fail("expected '" + std::string(1, c) + "' " + context + " but found " + describe_char(s_, pos_));
+    fail("expected '" + std::string(1, c) + "' " + context + " but found " +
+         describe_char(s_, pos_));
   }
 
   Expr parse_or() {
@@ -122,8 +131,7 @@ class Parser {
     if (op.empty()) return a;
     pos_ += op.size();
     Expr b = parse_additive();
-    if (!comparison_op().empty())
-      fail("comparisons cannot be chained (write (a < b) && (b < c))");
+    if (!comparison_op().empty()) fail("comparisons cannot be chained (write (a < b) && (b < c))");
     if (op == "<") return a < b;
     if (op == "<=") return a <= b;
     if (op == ">") return a > b;
@@ -175,7 +183,9 @@ class Parser {
   Expr parse_primary() {
     skip();
     if (pos_ >= s_.size())
-      fail("expected an operand (a number, a name, a function call or '(') but found the end of the formula");
+      fail(
+          "expected an operand (a number, a name, a function call or '(') but found the end of the "
+          "formula");
     const char c = s_[pos_];
     if (c == '(') {
       ++pos_;
@@ -183,9 +193,11 @@ class Parser {
       expect(')', "to close the '('");
       return e;
     }
-    if (digit(c) || (c == '.' && pos_ + 1 < s_.size() && digit(s_[pos_ + 1]))) return parse_number();
+    if (digit(c) || (c == '.' && pos_ + 1 < s_.size() && digit(s_[pos_ + 1])))
+      return parse_number();
     if (ident_start(c)) return parse_name();
-    fail("expected an operand (a number, a name, a function call or '(') but found " + describe_char(s_, pos_));
+    fail("expected an operand (a number, a name, a function call or '(') but found " +
+         describe_char(s_, pos_));
   }
 
   Expr parse_number() {
@@ -203,7 +215,9 @@ class Parser {
         while (q < s_.size() && digit(s_[q])) ++q;
         p = q;
       } else {
-        fail_at("expected the digits of an exponent after '" + std::string(s_.substr(start, q - start)) + "'", q);
+        fail_at("expected the digits of an exponent after '" +
+                    std::string(s_.substr(start, q - start)) + "'",
+                q);
       }
     }
     double value = 0;
@@ -212,8 +226,8 @@ class Parser {
       fail_at("invalid number '" + std::string(s_.substr(start, p - start)) + "'", start);
     pos_ = p;
     if (pos_ < s_.size() && ident_start(s_[pos_]))
-      fail("expected an operator after the number " + std::string(s_.substr(start, p - start)) + " but found " +
-           describe_char(s_, pos_) + " (write 2*x, not 2x)");
+      fail("expected an operator after the number " + std::string(s_.substr(start, p - start)) +
+           " but found " + describe_char(s_, pos_) + " (write 2*x, not 2x)");
     return Expr::constant(value);
   }
 
@@ -231,7 +245,8 @@ class Parser {
     skip();
     if (pos_ < s_.size() && s_[pos_] == '(') {
       const auto& table = functions();
-      const auto it = std::find_if(table.begin(), table.end(), [&](const FunctionSpec& f) { return name == f.name; });
+      const auto it = std::find_if(table.begin(), table.end(),
+                                   [&](const FunctionSpec& f) { return name == f.name; });
       if (it == table.end()) {
         std::string known;
         for (const auto& f : parse_functions()) known += (known.empty() ? "" : ", ") + f;
@@ -256,7 +271,8 @@ class Parser {
       }
       if (static_cast<int>(args.size()) != it->arity)
         fail_at("function '" + name + "' takes " + std::to_string(it->arity) +
-                    (it->arity == 1 ? " argument" : " arguments") + ", got " + std::to_string(args.size()),
+                    (it->arity == 1 ? " argument" : " arguments") + ", got " +
+                    std::to_string(args.size()),
                 start);
       return it->apply(args);
     }
@@ -275,7 +291,9 @@ class Parser {
         skip();
         const std::size_t d = pos_;
         while (pos_ < s_.size() && digit(s_[pos_])) ++pos_;
-        if (d == pos_) fail("expected an integer index in '" + name + "[...]' but found " + describe_char(s_, pos_));
+        if (d == pos_)
+          fail("expected an integer index in '" + name + "[...]' but found " +
+               describe_char(s_, pos_));
         const std::string index(s_.substr(d, pos_ - d));
         expect(']', "to close the index of '" + name + "'");
         name += "[" + index + "]";
@@ -298,7 +316,9 @@ class Parser {
 
 }  // namespace
 
-Expr parse(std::string_view formula, const NameLookup& lookup) { return Parser(formula, lookup).run(); }
+Expr parse(std::string_view formula, const NameLookup& lookup) {
+  return Parser(formula, lookup).run();
+}
 
 std::vector<std::string> parse_functions() {
   std::vector<std::string> names;

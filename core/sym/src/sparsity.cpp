@@ -10,8 +10,8 @@ namespace belay::sym {
 Sparsity::Sparsity(int rows, int cols, std::vector<int> colind, std::vector<int> row)
     : rows_(rows), cols_(cols), colind_(std::move(colind)), row_(std::move(row)) {
   auto fail = [&](const std::string& why) {
-    throw std::invalid_argument("sym::Sparsity(" + std::to_string(rows) + "x" + std::to_string(cols) +
-                                "): " + why);
+    throw std::invalid_argument("sym::Sparsity(" + std::to_string(rows) + "x" +
+                                std::to_string(cols) + "): " + why);
   };
   if (rows < 0 || cols < 0) fail("negative dimension");
   if (static_cast<int>(colind_.size()) != cols + 1) fail("colind must have cols+1 entries");
@@ -22,7 +22,8 @@ Sparsity::Sparsity(int rows, int cols, std::vector<int> colind, std::vector<int>
     if (colind_[j + 1] < colind_[j]) fail("colind decreases at column " + std::to_string(j));
   for (int j = 0; j < cols; ++j) {
     for (int k = colind_[j]; k < colind_[j + 1]; ++k) {
-      if (row_[k] < 0 || row_[k] >= rows) fail("row index out of range in column " + std::to_string(j));
+      if (row_[k] < 0 || row_[k] >= rows)
+        fail("row index out of range in column " + std::to_string(j));
       if (k > colind_[j] && row_[k] <= row_[k - 1])
         fail("rows not strictly increasing in column " + std::to_string(j));
     }
@@ -52,13 +53,14 @@ Sparsity Sparsity::lower(int n) {
 
 Sparsity Sparsity::from_triplets(int rows, int cols, const std::vector<int>& r,
                                  const std::vector<int>& c) {
-  if (r.size() != c.size()) throw std::invalid_argument("sym::Sparsity::from_triplets: r and c differ in length");
+  if (r.size() != c.size())
+    throw std::invalid_argument("sym::Sparsity::from_triplets: r and c differ in length");
   std::vector<std::pair<int, int>> e(r.size());
   for (std::size_t k = 0; k < r.size(); ++k) {
     if (r[k] < 0 || r[k] >= rows || c[k] < 0 || c[k] >= cols)
-      throw std::invalid_argument("sym::Sparsity::from_triplets: entry (" + std::to_string(r[k]) + "," +
-                                  std::to_string(c[k]) + ") outside " + std::to_string(rows) + "x" +
-                                  std::to_string(cols));
+      throw std::invalid_argument("sym::Sparsity::from_triplets: entry (" + std::to_string(r[k]) +
+                                  "," + std::to_string(c[k]) + ") outside " + std::to_string(rows) +
+                                  "x" + std::to_string(cols));
     e[k] = {c[k], r[k]};
   }
   std::sort(e.begin(), e.end());
@@ -87,7 +89,9 @@ int Sparsity::find(int r, int c) const {
   return (it != e && *it == r) ? static_cast<int>(it - row_.begin()) : -1;
 }
 
-Sparsity Sparsity::transpose() const { return from_triplets(cols_, rows_, col_of_nz(), row_); }
+Sparsity Sparsity::transpose() const {
+  return from_triplets(cols_, rows_, col_of_nz(), row_);
+}
 
 Sparsity Sparsity::lower_part() const {
   std::vector<int> r, c;

@@ -3,5 +3,6 @@
 
 #include "belay/models/classic.hpp"
 
-BELAY_PLUGIN(belay::ocp::Model, belay::models::Brachistochrone, .name = "brachistochrone", .version = "1.0.0",
-             .doc = "B3 brachistochrone: states x y v, control theta", .schema = &belay::models::Brachistochrone::schema)
+BELAY_PLUGIN(belay::ocp::Model, belay::models::Brachistochrone, .name = "brachistochrone",
+             .version = "1.0.0", .doc = "B3 brachistochrone: states x y v, control theta",
+             .schema = &belay::models::Brachistochrone::schema)

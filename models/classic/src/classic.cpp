@@ -18,7 +18,8 @@ config::Schema CartPole::schema() {
 }
 
 CartPole::CartPole(const config::Options& o)
-    : p_{o.get<double>("m_cart"), o.get<double>("m_pole"), o.get<double>("length"), o.get<double>("gravity")} {
+    : p_{o.get<double>("m_cart"), o.get<double>("m_pole"), o.get<double>("length"),
+         o.get<double>("gravity")} {
   if (!(p_.m_cart > 0)) o.fail("m_cart", "must be positive");
   if (!(p_.length > 0)) o.fail("length", "must be positive");
 }
@@ -38,7 +39,8 @@ ocp::VariableSet CartPole::controls() const {
   return s;
 }
 
-sym::VectorX CartPole::quantity(std::string_view name, const sym::VectorX& x, const sym::VectorX& u) const {
+sym::VectorX CartPole::quantity(std::string_view name, const sym::VectorX& x,
+                                const sym::VectorX& u) const {
   if (name == "energy") {
     sym::VectorX e(1);
     e[0] = energy(x);
@@ -97,13 +99,15 @@ config::Schema HangingChain::schema() {
 }
 
 HangingChain::HangingChain(const Params& p) : p_(p) {
-  if (p_.n < 1) throw std::invalid_argument("hanging_chain: n must be >= 1, got " + std::to_string(p_.n));
+  if (p_.n < 1)
+    throw std::invalid_argument("hanging_chain: n must be >= 1, got " + std::to_string(p_.n));
   if (!(p_.m > 0)) throw std::invalid_argument("hanging_chain: m must be positive");
   if (!(p_.L > 0)) throw std::invalid_argument("hanging_chain: L must be positive");
 }
 
 HangingChain::HangingChain(const config::Options& o)
-    : p_{o.get<int>("n"), o.get<double>("m"), o.get<double>("D"), o.get<double>("L"), o.get<double>("g")} {
+    : p_{o.get<int>("n"), o.get<double>("m"), o.get<double>("D"), o.get<double>("L"),
+         o.get<double>("g")} {
   if (!(p_.m > 0)) o.fail("m", "must be positive");
   if (!(p_.L > 0)) o.fail("L", "must be positive");
 }
@@ -120,9 +124,11 @@ ocp::VariableSet HangingChain::states() const {
   const Eigen::VectorXd rest = rest_state();
   for (int i = 1; i <= p_.n; ++i)
     for (int j = 0; j < 3; ++j)
-      s.add("p" + std::to_string(i) + "[" + std::to_string(j) + "]", -ocp::inf, ocp::inf, rest[3 * (i - 1) + j]);
+      s.add("p" + std::to_string(i) + "[" + std::to_string(j) + "]", -ocp::inf, ocp::inf,
+            rest[3 * (i - 1) + j]);
   for (int i = 1; i <= p_.n; ++i) s.add_vector("v" + std::to_string(i), 3);
-  for (int j = 0; j < 3; ++j) s.add("pe[" + std::to_string(j) + "]", -ocp::inf, ocp::inf, rest[6 * p_.n + j]);
+  for (int j = 0; j < 3; ++j)
+    s.add("pe[" + std::to_string(j) + "]", -ocp::inf, ocp::inf, rest[6 * p_.n + j]);
   return s;
 }
 

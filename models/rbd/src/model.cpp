@@ -113,11 +113,13 @@ Model::Model() {
 }
 
 JointIndex Model::add_joint(JointIndex parent, JointType type, const Eigen::Vector3d& axis,
-                            const SE3<double>& placement, const std::string& name, const JointLimits& limits,
-                            FrameIndex parent_frame) {
+                            const SE3<double>& placement, const std::string& name,
+                            const JointLimits& limits, FrameIndex parent_frame) {
   if (parent >= joints_.size())
-    throw ModelError("add_joint '" + name + "': parent joint index " + std::to_string(parent) + " out of range");
-  if (type == JointType::Universe) throw ModelError("add_joint '" + name + "': cannot add a universe joint");
+    throw ModelError("add_joint '" + name + "': parent joint index " + std::to_string(parent) +
+                     " out of range");
+  if (type == JointType::Universe)
+    throw ModelError("add_joint '" + name + "': cannot add a universe joint");
   if (has_joint(name)) throw ModelError("add_joint: a joint named '" + name + "' already exists");
   if (parent_frame >= frames_.size())
     throw ModelError("add_joint '" + name + "': parent frame index out of range");
@@ -157,17 +159,22 @@ JointIndex Model::add_joint(JointIndex parent, JointType type, const Eigen::Vect
   auto fill = [&](const Eigen::VectorXd& given, int n, double dflt, const char* what) {
     if (given.size() == 0) return Eigen::VectorXd::Constant(n, dflt).eval();
     if (given.size() != n)
-      throw ModelError("add_joint '" + name + "': " + what + " limit has size " + std::to_string(given.size()) +
-                       ", expected " + std::to_string(n));
-    if (given.array().isNaN().any()) throw ModelError("add_joint '" + name + "': NaN in " + what + " limit");
+      throw ModelError("add_joint '" + name + "': " + what + " limit has size " +
+                       std::to_string(given.size()) + ", expected " + std::to_string(n));
+    if (given.array().isNaN().any())
+      throw ModelError("add_joint '" + name + "': NaN in " + what + " limit");
     return given;
   };
   Eigen::VectorXd lo = fill(limits.lower_position, j.nq, -kInf, "lower position");
   Eigen::VectorXd hi = fill(limits.upper_position, j.nq, kInf, "upper position");
-  if (type == JointType::FreeFlyer && limits.lower_position.size() == 0) lo.tail<4>().setConstant(-1.01);
-  if (type == JointType::FreeFlyer && limits.upper_position.size() == 0) hi.tail<4>().setConstant(1.01);
-  if (type == JointType::RevoluteUnbounded && limits.lower_position.size() == 0) lo.setConstant(-1.01);
-  if (type == JointType::RevoluteUnbounded && limits.upper_position.size() == 0) hi.setConstant(1.01);
+  if (type == JointType::FreeFlyer && limits.lower_position.size() == 0)
+    lo.tail<4>().setConstant(-1.01);
+  if (type == JointType::FreeFlyer && limits.upper_position.size() == 0)
+    hi.tail<4>().setConstant(1.01);
+  if (type == JointType::RevoluteUnbounded && limits.lower_position.size() == 0)
+    lo.setConstant(-1.01);
+  if (type == JointType::RevoluteUnbounded && limits.upper_position.size() == 0)
+    hi.setConstant(1.01);
   lower_ = append(lower_, lo);
   upper_ = append(upper_, hi);
   effort_ = append(effort_, fill(limits.effort, j.nv, kInf, "effort"));
@@ -190,7 +197,8 @@ void Model::append_body(JointIndex joint, const Inertia<double>& Y, const SE3<do
   if (joint >= joints_.size()) throw ModelError("append_body: joint index out of range");
   if (!std::isfinite(Y.m) || !Y.h.allFinite() || !Y.I.allFinite())
     throw ModelError("append_body on joint '" + joints_[joint].name + "': non-finite inertia");
-  if (Y.m < 0) throw ModelError("append_body on joint '" + joints_[joint].name + "': negative mass");
+  if (Y.m < 0)
+    throw ModelError("append_body on joint '" + joints_[joint].name + "': negative mass");
   joints_[joint].inertia += act_inertia<double>(placement, Y);
 }
 
@@ -222,8 +230,8 @@ JointIndex Model::joint_id(std::string_view name) const {
     if (joints_[i].name == name) return i;
   std::vector<std::string> names;
   for (const Joint& j : joints_) names.push_back(j.name);
-  throw InputError("unknown joint '" + std::string(name) + "' in model '" + name_ + "'; known joints: " +
-                   known_list(names));
+  throw InputError("unknown joint '" + std::string(name) + "' in model '" + name_ +
+                   "'; known joints: " + known_list(names));
 }
 
 bool Model::has_frame(std::string_view name) const {
@@ -237,8 +245,8 @@ FrameIndex Model::frame_id(std::string_view name) const {
     if (frames_[i].name == name) return i;
   std::vector<std::string> names;
   for (const Frame& f : frames_) names.push_back(f.name);
-  throw InputError("unknown frame '" + std::string(name) + "' in model '" + name_ + "'; known frames: " +
-                   known_list(names));
+  throw InputError("unknown frame '" + std::string(name) + "' in model '" + name_ +
+                   "'; known frames: " + known_list(names));
 }
 
 FrameIndex Model::frame_id(std::string_view name, FrameType type) const {
@@ -247,8 +255,9 @@ FrameIndex Model::frame_id(std::string_view name, FrameType type) const {
   std::vector<std::string> names;
   for (const Frame& f : frames_)
     if (f.type == type) names.push_back(f.name);
-  throw InputError("unknown " + std::string(to_string(type)) + " frame '" + std::string(name) + "' in model '" +
-                   name_ + "'; known " + to_string(type) + " frames: " + known_list(names));
+  throw InputError("unknown " + std::string(to_string(type)) + " frame '" + std::string(name) +
+                   "' in model '" + name_ + "'; known " + to_string(type) +
+                   " frames: " + known_list(names));
 }
 
 std::vector<std::string> Model::joint_names() const {
@@ -289,13 +298,13 @@ std::vector<JointIndex> Model::support(JointIndex i) const {
 
 std::string Model::describe() const {
   std::ostringstream os;
-  os << "model '" << name_ << "': nq " << nq_ << ", nv " << nv_ << ", " << joints_.size() - 1 << " joints, "
-     << frames_.size() << " frames, total mass " << total_mass() << "\n";
+  os << "model '" << name_ << "': nq " << nq_ << ", nv " << nv_ << ", " << joints_.size() - 1
+     << " joints, " << frames_.size() << " frames, total mass " << total_mass() << "\n";
   for (std::size_t i = 1; i < joints_.size(); ++i) {
     const Joint& j = joints_[i];
-    os << "  joint " << i << " '" << j.name << "' " << to_string(j.type) << " parent '" << joints_[j.parent].name
-       << "' q[" << j.idx_q << ":" << j.idx_q + j.nq << "] v[" << j.idx_v << ":" << j.idx_v + j.nv << "] mass "
-       << j.inertia.m << "\n";
+    os << "  joint " << i << " '" << j.name << "' " << to_string(j.type) << " parent '"
+       << joints_[j.parent].name << "' q[" << j.idx_q << ":" << j.idx_q + j.nq << "] v[" << j.idx_v
+       << ":" << j.idx_v + j.nv << "] mass " << j.inertia.m << "\n";
   }
   for (std::size_t k = 0; k < frames_.size(); ++k) {
     const Frame& f = frames_[k];
@@ -308,8 +317,8 @@ std::string Model::describe() const {
 void check_sizes(const Model& model, Eigen::Index q_size, Eigen::Index v_size, Eigen::Index a_size,
                  const char* where) {
   auto bad = [&](const char* what, Eigen::Index got, int expected) {
-    throw InputError(std::string(where) + ": " + what + " has size " + std::to_string(got) + ", model '" +
-                     model.name() + "' expects " + std::to_string(expected));
+    throw InputError(std::string(where) + ": " + what + " has size " + std::to_string(got) +
+                     ", model '" + model.name() + "' expects " + std::to_string(expected));
   };
   if (q_size >= 0 && q_size != model.nq()) bad("q", q_size, model.nq());
   if (v_size >= 0 && v_size != model.nv()) bad("v", v_size, model.nv());
@@ -334,21 +343,25 @@ Eigen::VectorXd neutral(const Model& model) {
   return q;
 }
 
-Eigen::VectorXd random_configuration(const Model& model, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
-                                     std::mt19937& rng) {
+Eigen::VectorXd random_configuration(const Model& model, const Eigen::VectorXd& lower,
+                                     const Eigen::VectorXd& upper, std::mt19937& rng) {
   check_sizes(model, lower.size(), -1, -1, "random_configuration (lower)");
   check_sizes(model, upper.size(), -1, -1, "random_configuration (upper)");
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   std::normal_distribution<double> gauss(0.0, 1.0);
-  auto bounded = [](double b, double dflt) { return (std::isfinite(b) && std::abs(b) <= 1e10) ? b : dflt; };
+  auto bounded = [](double b, double dflt) {
+    return (std::isfinite(b) && std::abs(b) <= 1e10) ? b : dflt;
+  };
   Eigen::VectorXd q(model.nq());
   for (std::size_t i = 1; i < model.njoints(); ++i) {
     const Joint& j = model.joint(i);
-    const int nvec = j.type == JointType::FreeFlyer ? 3 : (j.type == JointType::RevoluteUnbounded ? 0 : j.nq);
+    const int nvec =
+        j.type == JointType::FreeFlyer ? 3 : (j.type == JointType::RevoluteUnbounded ? 0 : j.nq);
     for (int k = 0; k < nvec; ++k) {
       const double lo = bounded(lower[j.idx_q + k], -1.0), hi = bounded(upper[j.idx_q + k], 1.0);
       if (hi < lo)
-        throw InputError("random_configuration: lower bound above upper bound for joint '" + j.name + "'");
+        throw InputError("random_configuration: lower bound above upper bound for joint '" +
+                         j.name + "'");
       q[j.idx_q + k] = lo + (hi - lo) * unit(rng);
     }
     if (j.type == JointType::FreeFlyer) {
@@ -368,7 +381,8 @@ Eigen::VectorXd random_configuration(const Model& model, const Eigen::VectorXd& 
 }
 
 Eigen::VectorXd random_configuration(const Model& model, std::mt19937& rng) {
-  return random_configuration(model, model.lower_position_limit(), model.upper_position_limit(), rng);
+  return random_configuration(model, model.lower_position_limit(), model.upper_position_limit(),
+                              rng);
 }
 
 Eigen::VectorXd normalize(const Model& model, const Eigen::VectorXd& q) {

@@ -54,7 +54,8 @@ void check_no_cycle(const std::string& xml, const std::string& source) {
     std::string child, joint;
   };
   std::map<std::string, std::vector<Edge>> children;
-  for (const TiXmlElement* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
+  for (const TiXmlElement* j = robot->FirstChildElement("joint"); j;
+       j = j->NextSiblingElement("joint")) {
     const TiXmlElement* p = j->FirstChildElement("parent");
     const TiXmlElement* c = j->FirstChildElement("child");
     const char* name = j->Attribute("name");
@@ -87,7 +88,8 @@ void check_no_cycle(const std::string& xml, const std::string& source) {
           if (on) path += l + " -> ";
         }
         path += e.child;
-        throw ModelError(source + ": joint '" + e.joint + "': the joints form a cycle (" + path + ")");
+        throw ModelError(source + ": joint '" + e.joint + "': the joints form a cycle (" + path +
+                         ")");
       }
       if (c == 0) {
         colour[e.child] = 1;
@@ -132,22 +134,25 @@ class Builder {
     check_tree(root);
     const Inertia<double> Y = inertia(*root);
     if (options_.root == RootJoint::FreeFlyer) {
-      const JointIndex id =
-          model_.add_joint(0, JointType::FreeFlyer, Eigen::Vector3d::UnitZ(), SE3<double>(), options_.root_joint_name);
+      const JointIndex id = model_.add_joint(0, JointType::FreeFlyer, Eigen::Vector3d::UnitZ(),
+                                             SE3<double>(), options_.root_joint_name);
       const FrameIndex jf = model_.nframes() - 1;
       model_.append_body(id, Y);
-      body_frame_[root->name] = model_.add_frame(Frame{root->name, FrameType::Body, id, jf, SE3<double>()});
+      body_frame_[root->name] =
+          model_.add_frame(Frame{root->name, FrameType::Body, id, jf, SE3<double>()});
     } else {
       // As Pinocchio's buildModel without a root joint: only a BODY frame, on the universe.
       model_.append_body(0, Y);
-      body_frame_[root->name] = model_.add_frame(Frame{root->name, FrameType::Body, 0, 0, SE3<double>()});
+      body_frame_[root->name] =
+          model_.add_frame(Frame{root->name, FrameType::Body, 0, 0, SE3<double>()});
     }
     for (const urdf::LinkSharedPtr& child : root->child_links) visit(*child);
     return std::move(model_);
   }
 
  private:
-  [[noreturn]] void fail(const std::string& element, const std::string& name, const std::string& why) const {
+  [[noreturn]] void fail(const std::string& element, const std::string& name,
+                         const std::string& why) const {
     throw ModelError(source_ + ": " + element + " '" + name + "': " + why);
   }
 
@@ -171,11 +176,14 @@ class Builder {
     for (const auto& [name, link] : urdf_.links_) {
       if (!seen.count(name))
         fail("link", name,
-             "not connected to the root link '" + root->name + "' (the joints form a cycle or the tree is split)");
+             "not connected to the root link '" + root->name +
+                 "' (the joints form a cycle or the tree is split)");
     }
   }
 
-  static bool finite(const urdf::Vector3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+  static bool finite(const urdf::Vector3& v) {
+    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+  }
 
   SE3<double> pose(const urdf::Pose& P, const std::string& element, const std::string& name) const {
     const urdf::Rotation& r = P.rotation;
@@ -226,21 +234,26 @@ class Builder {
     if (!jp) fail("link", link.name, "has no parent joint");
     const urdf::Joint& j = *jp;
     const auto pit = body_frame_.find(j.parent_link_name);
-    if (pit == body_frame_.end()) fail("joint", j.name, "parent link '" + j.parent_link_name + "' not yet built");
+    if (pit == body_frame_.end())
+      fail("joint", j.name, "parent link '" + j.parent_link_name + "' not yet built");
     const FrameIndex parent_frame = pit->second;
     const Frame pf = model_.frame(parent_frame);
-    const SE3<double> placement = pf.placement * pose(j.parent_to_joint_origin_transform, "joint", j.name);
+    const SE3<double> placement =
+        pf.placement * pose(j.parent_to_joint_origin_transform, "joint", j.name);
     const Inertia<double> Y = inertia(link);
     const Eigen::Vector3d axis(j.axis.x, j.axis.y, j.axis.z);
     if (!axis.allFinite()) fail("joint", j.name, "non-finite axis");
 
     auto movable = [&](JointType type, JointIndex parent_joint) {
-      if (type != JointType::FreeFlyer && !(axis.norm() > 1e-12)) fail("joint", j.name, "zero axis");
+      if (type != JointType::FreeFlyer && !(axis.norm() > 1e-12))
+        fail("joint", j.name, "zero axis");
       JointLimits L = type == JointType::FreeFlyer ? JointLimits{} : limits(j, type);
-      const JointIndex id = model_.add_joint(parent_joint, type, axis, placement, j.name, L, parent_frame);
+      const JointIndex id =
+          model_.add_joint(parent_joint, type, axis, placement, j.name, L, parent_frame);
       const FrameIndex jf = model_.nframes() - 1;
       model_.append_body(id, Y);
-      body_frame_[link.name] = model_.add_frame(Frame{link.name, FrameType::Body, id, jf, SE3<double>()});
+      body_frame_[link.name] =
+          model_.add_frame(Frame{link.name, FrameType::Body, id, jf, SE3<double>()});
     };
 
     switch (j.type) {
@@ -254,16 +267,18 @@ class Builder {
         movable(JointType::Prismatic, pf.parent_joint);
         break;
       case urdf::Joint::FIXED: {
-        const FrameIndex fid =
-            model_.add_frame(Frame{j.name, FrameType::FixedJoint, pf.parent_joint, parent_frame, placement});
+        const FrameIndex fid = model_.add_frame(
+            Frame{j.name, FrameType::FixedJoint, pf.parent_joint, parent_frame, placement});
         model_.append_body(pf.parent_joint, Y, placement);
-        body_frame_[link.name] = model_.add_frame(Frame{link.name, FrameType::Body, pf.parent_joint, fid, placement});
+        body_frame_[link.name] =
+            model_.add_frame(Frame{link.name, FrameType::Body, pf.parent_joint, fid, placement});
         break;
       }
       case urdf::Joint::FLOATING:
         if (pf.parent_joint != 0)
           fail("joint", j.name,
-               "unsupported joint type 'floating' inside the tree (only allowed directly below a link fixed to "
+               "unsupported joint type 'floating' inside the tree (only allowed directly below a "
+               "link fixed to "
                "the world, with a fixed-base root)");
         movable(JointType::FreeFlyer, 0);
         break;

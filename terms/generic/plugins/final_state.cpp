@@ -3,5 +3,7 @@
 
 #include "belay/terms/generic.hpp"
 
-BELAY_PLUGIN(belay::ocp::Term, belay::terms::FinalState, .name = "final_state", .version = "1.0.0",
-             .doc = "The state at the final node (or 'at') equals given values (rows or box bounds)", .schema = &belay::terms::FinalState::schema)
+BELAY_PLUGIN(
+    belay::ocp::Term, belay::terms::FinalState, .name = "final_state", .version = "1.0.0",
+    .doc = "The state at the final node (or 'at') equals given values (rows or box bounds)",
+    .schema = &belay::terms::FinalState::schema)

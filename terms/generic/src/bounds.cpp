@@ -8,9 +8,13 @@ config::Schema Bounds::schema() {
   using config::Option;
   config::Schema s;
   s.add(ocp::placement_option("all"));
-  s.add(Option::string_vector("variables").required().doc("Names of states, controls, parameters (T) or dt (or vector bases)"));
-  s.add(ocp::numbers_option("lower").doc("Lower bound: a number (for all) or one per variable/component"));
-  s.add(ocp::numbers_option("upper").doc("Upper bound: a number (for all) or one per variable/component"));
+  s.add(Option::string_vector("variables")
+            .required()
+            .doc("Names of states, controls, parameters (T) or dt (or vector bases)"));
+  s.add(ocp::numbers_option("lower").doc(
+      "Lower bound: a number (for all) or one per variable/component"));
+  s.add(ocp::numbers_option("upper").doc(
+      "Upper bound: a number (for all) or one per variable/component"));
   s.add(detail::family_option("bounds"));
   return s;
 }
@@ -29,18 +33,21 @@ Bounds::Bounds(const config::Options& options) : TermBase("bounds", options) {
     components = detail::match(names_, *upper, options, "upper").names;
   auto side = [&](const std::optional<ocp::Numbers>& n, double absent, std::string_view key) {
     if (!n) return NamedValues{components, std::vector<double>(components.size(), absent)};
-    if (n->scalar) return NamedValues{components, std::vector<double>(components.size(), n->values.front())};
+    if (n->scalar)
+      return NamedValues{components, std::vector<double>(components.size(), n->values.front())};
     NamedValues v = detail::match(names_, *n, options, key);
     if (v.names != components)
       options.fail(key, "wrong size: 'lower' and 'upper' give bounds for different components (" +
-                            std::to_string(v.values.size()) + " and " + std::to_string(components.size()) + " numbers)");
+                            std::to_string(v.values.size()) + " and " +
+                            std::to_string(components.size()) + " numbers)");
     return v;
   };
   const NamedValues lo = side(lower, -ocp::inf, "lower");
   const NamedValues hi = side(upper, ocp::inf, "upper");
   for (std::size_t i = 0; i < lo.names.size(); ++i) {
     if (std::isnan(lo.values[i]) || std::isnan(hi.values[i]))
-      options.fail(std::isnan(lo.values[i]) ? "lower" : "upper", "NaN bound for '" + lo.names[i] + "'");
+      options.fail(std::isnan(lo.values[i]) ? "lower" : "upper",
+                   "NaN bound for '" + lo.names[i] + "'");
     if (lo.values[i] > hi.values[i])
       options.fail("lower", "lower bound " + std::to_string(lo.values[i]) + " > upper bound " +
                                 std::to_string(hi.values[i]) + " for '" + lo.names[i] + "'");
@@ -54,8 +61,8 @@ ocp::TermOutput Bounds::build(const ocp::Stage& stage) const {
     v.names.push_back(b.variable);
     v.values.push_back(b.lower);
   }
-  detail::check_names(v, names_, stage, options_, "variables", options_.has("lower") ? "lower" : "upper",
-                      {});
+  detail::check_names(v, names_, stage, options_, "variables",
+                      options_.has("lower") ? "lower" : "upper", {});
   return {};
 }
 

@@ -11,12 +11,15 @@ config::Schema Expression::schema() {
   using config::Option;
   config::Schema s;
   s.add(ocp::placement_option("all"));
-  s.add(Option::string("cost").doc("A cost formula over states, controls, parameters, dt and model quantities"));
-  s.add(Option::string("constraint").doc(
-      "A constraint formula: lower <= formula <= upper, or a comparison such as 'x1 >= -0.25'"));
+  s.add(Option::string("cost").doc(
+      "A cost formula over states, controls, parameters, dt and model quantities"));
+  s.add(Option::string("constraint")
+            .doc("A constraint formula: lower <= formula <= upper, or a comparison such as 'x1 >= "
+                 "-0.25'"));
   s.add(Option::real("weight").default_value(1.0).doc("Weight of the cost"));
   s.add(Option::boolean("running").default_value(false).doc(
-      "The cost is a running cost, integrated over the interval by the transcription (needs controls)"));
+      "The cost is a running cost, integrated over the interval by the transcription (needs "
+      "controls)"));
   s.add(Option::real("lower").doc("Lower bound of the constraint (default -inf)"));
   s.add(Option::real("upper").doc("Upper bound of the constraint (default +inf)"));
   s.add(Option::real("equals").doc("Value of an equality constraint"));
@@ -33,8 +36,8 @@ bool is_comparison(sym::Op op) {
 Expression::Expression(const config::Options& options) : TermBase("expression", options) {
   const bool cost = options.has("cost"), constraint = options.has("constraint");
   if (cost == constraint)
-    options.fail(cost ? "constraint" : "cost",
-                 cost ? "give either 'cost' or 'constraint', not both" : "needs a 'cost' or a 'constraint' formula");
+    options.fail(cost ? "constraint" : "cost", cost ? "give either 'cost' or 'constraint', not both"
+                                                    : "needs a 'cost' or a 'constraint' formula");
   is_cost_ = cost;
   key_ = cost ? "cost" : "constraint";
   formula_ = options.get<std::string>(key_);
@@ -58,7 +61,8 @@ Expression::Expression(const config::Options& options) : TermBase("expression", 
   try {
     g_ = sym::parse(formula_, record);
   } catch (const sym::ParseError& e) {
-    options.fail(key_, "cannot parse '" + formula_ + "': " + e.reason() + " at column " + std::to_string(e.column()));
+    options.fail(key_, "cannot parse '" + formula_ + "': " + e.reason() + " at column " +
+                           std::to_string(e.column()));
   }
   for (const auto& n : names_)
     if (n == "dt") needs_controls_ = true;
@@ -74,7 +78,8 @@ Expression::Expression(const config::Options& options) : TermBase("expression", 
     upper_ = hi ? options.get<double>("upper") : ocp::inf;
     if (lower_ > upper_) options.fail("lower", "lower bound > upper bound");
   } else if (is_comparison(g_.op())) {
-    if (g_.op() == sym::Op::Ne) options.fail(key_, "'!=' cannot be a constraint; use <, <=, >, >= or ==");
+    if (g_.op() == sym::Op::Ne)
+      options.fail(key_, "'!=' cannot be a constraint; use <, <=, >, >= or ==");
     const sym::Expr a = g_.dep(0), b = g_.dep(1);
     const bool equality = g_.op() == sym::Op::Eq;
     // a <= b (or a == b).
@@ -92,15 +97,18 @@ Expression::Expression(const config::Options& options) : TermBase("expression", 
       lower_ = equality ? 0 : -ocp::inf;
     }
   } else {
-    options.fail(key_, "a constraint needs 'lower', 'upper' or 'equals', or a comparison in the formula such as "
-                       "'x1 >= -0.25'");
+    options.fail(
+        key_,
+        "a constraint needs 'lower', 'upper' or 'equals', or a comparison in the formula such as "
+        "'x1 >= -0.25'");
   }
 }
 
 ocp::TermOutput Expression::build(const ocp::Stage& stage) const {
   ocp::TermOutput out;
   const auto sets = ocp::VariableSets::of(stage);
-  const std::vector<std::string> quantities = stage.model ? stage.model->quantities() : std::vector<std::string>{};
+  const std::vector<std::string> quantities =
+      stage.model ? stage.model->quantities() : std::vector<std::string>{};
   std::map<std::string, sym::VectorX> quantity_values;
   auto known = [&] {
     std::string k = ocp::known_variables(sets);
@@ -113,8 +121,8 @@ ocp::TermOutput Expression::build(const ocp::Stage& stage) const {
   auto resolve = [&](const std::string& name) -> std::optional<sym::Expr> {
     if (auto found = ocp::find_variable(name, sets)) {
       if (found->size() != 1)
-        options_.fail(key_, "'" + name + "' is a vector (" + found->front().name + " .. " + found->back().name +
-                                "); use its components in '" + formula_ + "'");
+        options_.fail(key_, "'" + name + "' is a vector (" + found->front().name + " .. " +
+                                found->back().name + "); use its components in '" + formula_ + "'");
       if (!ocp::available(stage, found->front())) {
         all_available = false;
         return sym::Expr(0.0);
@@ -125,7 +133,8 @@ ocp::TermOutput Expression::build(const ocp::Stage& stage) const {
       int index = -1;
       if (name == q) {
         index = 0;
-      } else if (name.size() > q.size() + 2 && name.compare(0, q.size() + 1, q + "[") == 0 && name.back() == ']') {
+      } else if (name.size() > q.size() + 2 && name.compare(0, q.size() + 1, q + "[") == 0 &&
+                 name.back() == ']') {
         try {
           index = std::stoi(name.substr(q.size() + 1, name.size() - q.size() - 2));
         } catch (const std::exception&) {
@@ -135,14 +144,16 @@ ocp::TermOutput Expression::build(const ocp::Stage& stage) const {
         continue;
       }
       auto it = quantity_values.find(q);
-      if (it == quantity_values.end()) it = quantity_values.emplace(q, stage.model->quantity(q, stage.x, stage.u)).first;
+      if (it == quantity_values.end())
+        it = quantity_values.emplace(q, stage.model->quantity(q, stage.x, stage.u)).first;
       const sym::VectorX& v = it->second;
       if (name == q && v.size() != 1)
-        options_.fail(key_, "quantity '" + q + "' has " + std::to_string(v.size()) + " components; write " + q +
-                                "[0] .. " + q + "[" + std::to_string(v.size() - 1) + "]");
+        options_.fail(key_, "quantity '" + q + "' has " + std::to_string(v.size()) +
+                                " components; write " + q + "[0] .. " + q + "[" +
+                                std::to_string(v.size() - 1) + "]");
       if (index < 0 || index >= v.size())
-        options_.fail(key_, "quantity '" + q + "' has " + std::to_string(v.size()) + " components, not index " +
-                                std::to_string(index));
+        options_.fail(key_, "quantity '" + q + "' has " + std::to_string(v.size()) +
+                                " components, not index " + std::to_string(index));
       return v[index];
     }
     return std::nullopt;
@@ -160,9 +171,10 @@ ocp::TermOutput Expression::build(const ocp::Stage& stage) const {
       } catch (const sym::ParseError& err) {
         column = err.column();
       }
-      options_.fail(key_, "unknown variable '" + names_[i] + "'" +
-                              (column > 0 ? " at column " + std::to_string(column) : std::string()) + " of '" +
-                              formula_ + "'; known: " + known());
+      options_.fail(key_,
+                    "unknown variable '" + names_[i] + "'" +
+                        (column > 0 ? " at column " + std::to_string(column) : std::string()) +
+                        " of '" + formula_ + "'; known: " + known());
     }
     to[i] = *e;
   }

@@ -5,8 +5,8 @@ namespace belay::terms {
 config::Schema MinTime::schema() {
   using config::Option;
   config::Schema s;
-  s.add(ocp::placement_option("intervals").doc(
-      "Nodes the term acts on (default: intervals for mode dt, initial for mode T)"));
+  s.add(ocp::placement_option("intervals")
+            .doc("Nodes the term acts on (default: intervals for mode dt, initial for mode T)"));
   s.add(Option::real("weight").default_value(1.0).doc("Weight of the duration"));
   s.add(Option::enumeration("mode", {"dt", "T"})
             .default_value("dt")
@@ -24,8 +24,10 @@ MinTime::MinTime(const config::Options& options) : TermBase("min_time", options)
     const bool single = w == ocp::Placement::Where::initial || w == ocp::Placement::Where::final ||
                         (w == ocp::Placement::Where::range && placement_.first == placement_.last);
     if (!single)
-      options.fail("at", "mode T adds weight * T at each node: place it on one node (initial, final or [k, k]), not " +
-                             placement_.str());
+      options.fail("at",
+                   "mode T adds weight * T at each node: place it on one node (initial, final or "
+                   "[k, k]), not " +
+                       placement_.str());
   } else {
     needs_controls_ = true;
   }
@@ -36,9 +38,12 @@ ocp::TermOutput MinTime::build(const ocp::Stage& stage) const {
   if (use_T_) {
     const int i = stage.parameters ? stage.parameters->find("T") : -1;
     if (i < 0)
-      options_.fail("mode", "mode T needs a free horizon (the parameter 'T'); the problem's parameters are: " +
-                                ocp::known_variables({nullptr, nullptr, stage.parameters},
-                                                     {.states = false, .controls = false, .parameters = true, .dt = false}));
+      options_.fail(
+          "mode",
+          "mode T needs a free horizon (the parameter 'T'); the problem's parameters are: " +
+              ocp::known_variables(
+                  {nullptr, nullptr, stage.parameters},
+                  {.states = false, .controls = false, .parameters = true, .dt = false}));
     out.has_cost = true;
     out.cost = weight_ * stage.p[i];
     return out;

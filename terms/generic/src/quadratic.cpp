@@ -11,13 +11,19 @@ config::Schema Quadratic::schema(Kind kind) {
   const bool tracking = kind == Kind::tracking;
   config::Schema s;
   s.add(ocp::placement_option(tracking ? "all" : "intervals"));
-  s.add(Option::string_vector("variables").required().doc("Names of states, controls, parameters or dt (or vector bases)"));
+  s.add(Option::string_vector("variables")
+            .required()
+            .doc("Names of states, controls, parameters or dt (or vector bases)"));
   if (tracking)
-    s.add(Option::any("reference").required().doc(
-        "Reference: a number (for all components), a list (one per component) or a list of rows, one row "
-        "per node 0..N"));
+    s.add(Option::any("reference")
+              .required()
+              .doc("Reference: a number (for all components), a list (one per component) or a list "
+                   "of rows, one row "
+                   "per node 0..N"));
   s.add(ocp::numbers_option("weight").doc("Weight: a number (default 1) or one per component"));
-  s.add(Option::boolean("scale_by_dt").default_value(false).doc("Multiply by the interval's dt (needs controls)"));
+  s.add(Option::boolean("scale_by_dt")
+            .default_value(false)
+            .doc("Multiply by the interval's dt (needs controls)"));
   s.add(Option::boolean("running").default_value(false).doc(
       "A running cost integrated over the interval by the transcription (needs controls)"));
   s.add(detail::family_option(tracking ? "tracking" : "regularization"));
@@ -35,7 +41,9 @@ Quadratic::Quadratic(Kind kind, const config::Options& options)
   scale_by_dt_ = options.get<bool>("scale_by_dt");
   running_ = options.get<bool>("running");
   if (scale_by_dt_ && running_)
-    options.fail("scale_by_dt", "a running cost is integrated over the interval already; use one of scale_by_dt, running");
+    options.fail(
+        "scale_by_dt",
+        "a running cost is integrated over the interval already; use one of scale_by_dt, running");
   needs_controls_ = scale_by_dt_ || running_;
   if (kind == Kind::regularization) {
     reference_ = ocp::Numbers{{0.0}, true};
@@ -43,14 +51,16 @@ Quadratic::Quadratic(Kind kind, const config::Options& options)
   }
   const config::Options::Entry& e = options.entry("reference");
   const auto* node = std::get_if<config::Node>(&e.value);
-  if (node && node->is_sequence() && !node->items().empty() && node->items().front().is_sequence()) {
+  if (node && node->is_sequence() && !node->items().empty() &&
+      node->items().front().is_sequence()) {
     per_node_ = true;
     const std::string key = options.path("reference");
     for (std::size_t k = 0; k < node->items().size(); ++k) {
       const config::Node& row = node->items()[k];
       const std::string row_key = config::index_key(key, k);
       if (!row.is_sequence())
-        throw config::ConfigError(row.location(), row_key, "expected a row (a list of numbers), got " + row.describe());
+        throw config::ConfigError(row.location(), row_key,
+                                  "expected a row (a list of numbers), got " + row.describe());
       std::vector<double> r;
       for (std::size_t i = 0; i < row.items().size(); ++i) {
         auto d = ocp::parse_number(row.items()[i]);
@@ -61,7 +71,8 @@ Quadratic::Quadratic(Kind kind, const config::Options& options)
       }
       if (k > 0 && r.size() != rows_.front().size())
         throw config::ConfigError(row.location(), row_key,
-                                  "wrong size: row has " + std::to_string(r.size()) + " numbers, row 0 has " +
+                                  "wrong size: row has " + std::to_string(r.size()) +
+                                      " numbers, row 0 has " +
                                       std::to_string(rows_.front().size()));
       if (r.empty()) throw config::ConfigError(row.location(), row_key, "empty row");
       rows_.push_back(std::move(r));
@@ -77,12 +88,13 @@ Quadratic::Quadratic(Kind kind, const config::Options& options)
 void Quadratic::stage_params(int node, std::span<double> values) const {
   if (!per_node_) return;
   if (node < 0 || node >= static_cast<int>(rows_.size()))
-    options_.fail("reference", "has " + std::to_string(rows_.size()) + " rows, but node " + std::to_string(node) +
-                                   " needs one: give one row per node 0..N");
+    options_.fail("reference", "has " + std::to_string(rows_.size()) + " rows, but node " +
+                                   std::to_string(node) + " needs one: give one row per node 0..N");
   const auto& row = rows_[static_cast<std::size_t>(node)];
   if (values.size() != row.size())
-    throw std::invalid_argument("tracking: stage_params buffer has " + std::to_string(values.size()) +
-                                " entries, expected " + std::to_string(row.size()));
+    throw std::invalid_argument("tracking: stage_params buffer has " +
+                                std::to_string(values.size()) + " entries, expected " +
+                                std::to_string(row.size()));
   std::copy(row.begin(), row.end(), values.begin());
 }
 
@@ -99,7 +111,8 @@ ocp::TermOutput Quadratic::build(const ocp::Stage& stage) const {
   std::vector<sym::Expr> ref(n);
   if (per_node_) {
     if (row_size_ != static_cast<int>(n))
-      options_.fail("reference", "wrong size: rows have " + std::to_string(row_size_) + " numbers, expected " + what);
+      options_.fail("reference", "wrong size: rows have " + std::to_string(row_size_) +
+                                     " numbers, expected " + what);
     if (stage.params.size() != row_size_)
       throw std::invalid_argument("tracking: the stage has " + std::to_string(stage.params.size()) +
                                   " stage parameters, expected " + std::to_string(row_size_));
@@ -109,7 +122,8 @@ ocp::TermOutput Quadratic::build(const ocp::Stage& stage) const {
     for (std::size_t i = 0; i < n; ++i) ref[i] = r[i];
   }
   sym::Expr cost = 0.0;
-  for (std::size_t i = 0; i < n; ++i) cost = cost + w[i] * sq(ocp::stage_value(stage, vars[i]) - ref[i]);
+  for (std::size_t i = 0; i < n; ++i)
+    cost = cost + w[i] * sq(ocp::stage_value(stage, vars[i]) - ref[i]);
   if (scale_by_dt_) cost = cost * stage.dt;
   if (running_) {
     out.has_running_cost = true;

@@ -9,10 +9,12 @@ config::Schema StateValue::schema(Which which) {
   s.add(ocp::placement_option(initial ? "initial" : "final"));
   s.add(Option::any("values").required().doc(
       "State values: a list (one per state, or per name of 'variables') or a map {name: value}"));
-  s.add(Option::string_vector("variables").doc("Names the list of values is for (default: all states in order)"));
-  s.add(Option::enumeration("mode", {"equality", "box"})
-            .default_value("equality")
-            .doc("equality: rows x - value = 0; box: bounds lower = upper = value on the variables"));
+  s.add(Option::string_vector("variables")
+            .doc("Names the list of values is for (default: all states in order)"));
+  s.add(
+      Option::enumeration("mode", {"equality", "box"})
+          .default_value("equality")
+          .doc("equality: rows x - value = 0; box: bounds lower = upper = value on the variables"));
   s.add(detail::family_option(initial ? "initial_state" : "final_state"));
   return s;
 }
@@ -23,14 +25,16 @@ StateValue::StateValue(Which which, const config::Options& options)
   const config::Options::Entry& e = options.entry("values");
   const auto* node = std::get_if<config::Node>(&e.value);
   if (node && node->is_map()) {
-    if (options.has("variables")) options.fail("variables", "not allowed when 'values' is a map {name: value}");
+    if (options.has("variables"))
+      options.fail("variables", "not allowed when 'values' is a map {name: value}");
     if (node->entries().empty()) options.fail("values", "needs at least one value");
     for (const auto& entry : node->entries()) {
       auto d = ocp::parse_number(entry.value);
       if (!d)
-        throw config::ConfigError(entry.value.location().known() ? entry.value.location() : entry.key_location,
-                                  config::join_key(options.path("values"), entry.key),
-                                  "expected a number, got " + entry.value.describe());
+        throw config::ConfigError(
+            entry.value.location().known() ? entry.value.location() : entry.key_location,
+            config::join_key(options.path("values"), entry.key),
+            "expected a number, got " + entry.value.describe());
       values_.names.push_back(entry.key);
       values_.values.push_back(*d);
     }
@@ -49,7 +53,8 @@ StateValue::StateValue(Which which, const config::Options& options)
   values_.values = numbers->values;
   if (box_)
     options.fail("mode",
-                 "mode 'box' needs the names of the states: give 'values' as a map {name: value} or name them in "
+                 "mode 'box' needs the names of the states: give 'values' as a map {name: value} "
+                 "or name them in "
                  "'variables'");
   scalar_ = numbers->scalar;
 }
@@ -63,7 +68,8 @@ std::vector<ocp::Box> StateValue::boxes() const {
 }
 
 ocp::TermOutput StateValue::build(const ocp::Stage& stage) const {
-  const ocp::VariableKinds states_only{.states = true, .controls = false, .parameters = false, .dt = false};
+  const ocp::VariableKinds states_only{
+      .states = true, .controls = false, .parameters = false, .dt = false};
   ocp::TermOutput out;
   std::vector<ocp::StageVariable> vars;
   std::vector<double> values;
@@ -72,14 +78,16 @@ ocp::TermOutput StateValue::build(const ocp::Stage& stage) const {
     if (scalar_) {
       values.assign(static_cast<std::size_t>(nx), values_.values.front());
     } else if (static_cast<int>(values_.values.size()) != nx) {
-      options_.fail("values", "wrong size: expected " + std::to_string(nx) + " values (one per state: " +
-                                  ocp::known_variables({stage.states, nullptr, nullptr}, states_only) +
-                                  "), got " + std::to_string(values_.values.size()));
+      options_.fail("values",
+                    "wrong size: expected " + std::to_string(nx) + " values (one per state: " +
+                        ocp::known_variables({stage.states, nullptr, nullptr}, states_only) +
+                        "), got " + std::to_string(values_.values.size()));
     } else {
       values = values_.values;
     }
     for (int i = 0; i < nx; ++i)
-      vars.push_back({ocp::StageVariable::Kind::state, i, stage.states ? (*stage.states)[i].name : ""});
+      vars.push_back(
+          {ocp::StageVariable::Kind::state, i, stage.states ? (*stage.states)[i].name : ""});
   } else {
     const auto sets = ocp::VariableSets::of(stage);
     const std::string_view names_key = options_.has("variables") ? "variables" : "values";
@@ -99,14 +107,16 @@ ocp::TermOutput StateValue::build(const ocp::Stage& stage) const {
       const auto given = options_.get<std::vector<std::string>>("variables");
       detail::check_names(values_, given, stage, options_, "variables", "values", states_only);
       for (std::size_t i = 0; i < values_.names.size(); ++i)
-        for (auto& v : ocp::resolve_variables({values_.names[i]}, sets, options_, "variables", states_only)) {
+        for (auto& v :
+             ocp::resolve_variables({values_.names[i]}, sets, options_, "variables", states_only)) {
           vars.push_back(v);
           values.push_back(values_.values[i]);
         }
     }
     for (std::size_t i = 0; i < vars.size(); ++i)
       for (std::size_t j = 0; j < i; ++j)
-        if (vars[i].index == vars[j].index) options_.fail(names_key, "state '" + vars[i].name + "' is given twice");
+        if (vars[i].index == vars[j].index)
+          options_.fail(names_key, "state '" + vars[i].name + "' is given twice");
   }
   if (box_) return out;  // bounds only
   out.rows.g.resize(static_cast<Eigen::Index>(vars.size()));

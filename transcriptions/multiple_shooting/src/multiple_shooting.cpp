@@ -14,7 +14,9 @@ using ocp::TimeMode;
 using sym::Expr;
 using sym::VectorX;
 
-[[noreturn]] void fail(const std::string& why) { throw std::invalid_argument("multiple_shooting: " + why); }
+[[noreturn]] void fail(const std::string& why) {
+  throw std::invalid_argument("multiple_shooting: " + why);
+}
 
 VectorX concat(std::initializer_list<const VectorX*> parts) {
   Eigen::Index n = 0;
@@ -47,7 +49,10 @@ std::vector<int> find_all(const ocp::VariableSet& set, const std::string& name) 
 class Builder {
  public:
   Builder(const ocp::Problem& problem, const ocp::Integrator& integrator)
-      : problem_(problem), model_(problem.model()), integrator_(integrator), horizon_(problem.horizon()) {
+      : problem_(problem),
+        model_(problem.model()),
+        integrator_(integrator),
+        horizon_(problem.horizon()) {
     L_.intervals = horizon_.intervals;
     L_.nx = problem.states().size();
     L_.nu_model = problem.controls().size();
@@ -57,7 +62,8 @@ class Builder {
     if (L_.nx < 1) fail("the model '" + model_.name() + "' has no states");
     if (horizon_.mode == TimeMode::free) {
       T_index_ = problem.parameters().find("T");
-      if (T_index_ < 0) fail("the horizon is free but the problem has no parameter 'T' (call set_horizon)");
+      if (T_index_ < 0)
+        fail("the horizon is free but the problem has no parameter 'T' (call set_horizon)");
     }
     if (L_.dt_control && problem.controls().find("dt") >= 0)
       fail("the model has a control named 'dt', which clashes with the per-interval time step");
@@ -73,9 +79,9 @@ class Builder {
     nlp_->finalize();
     std::vector<std::string> controls = problem_.controls().names();
     if (L_.dt_control) controls.emplace_back("dt");
-    return std::make_unique<MultipleShootingDiscretization>(std::move(nlp_), L_, horizon_, T_index_,
-                                                            problem_.states().names(), std::move(controls),
-                                                            problem_.parameters().names());
+    return std::make_unique<MultipleShootingDiscretization>(
+        std::move(nlp_), L_, horizon_, T_index_, problem_.states().names(), std::move(controls),
+        problem_.parameters().names());
   }
 
  private:
@@ -83,9 +89,12 @@ class Builder {
   Expr dt_expr(const VectorX& u, const VectorX& p) const {
     const double N = horizon_.intervals;
     switch (horizon_.mode) {
-      case TimeMode::fixed: return Expr(horizon_.T / N);
-      case TimeMode::free: return p[T_index_] / N;
-      case TimeMode::per_interval: return u[L_.nu_model];
+      case TimeMode::fixed:
+        return Expr(horizon_.T / N);
+      case TimeMode::free:
+        return p[T_index_] / N;
+      case TimeMode::per_interval:
+        return u[L_.nu_model];
     }
     return Expr(0.0);
   }
@@ -93,8 +102,8 @@ class Builder {
   VectorX dynamics(const VectorX& x, const VectorX& u) const {
     VectorX f = model_.dynamics(x, u);
     if (f.size() != L_.nx)
-      fail("the dynamics of model '" + model_.name() + "' have " + std::to_string(f.size()) + " entries for " +
-           std::to_string(L_.nx) + " states");
+      fail("the dynamics of model '" + model_.name() + "' have " + std::to_string(f.size()) +
+           " entries for " + std::to_string(L_.nx) + " states");
     return f;
   }
 
@@ -137,14 +146,14 @@ class Builder {
   }
 
   void continuity() {
-    const VectorX x = sym::symbols("x", L_.nx), u = sym::symbols("u", L_.nu), xn = sym::symbols("x_next", L_.nx),
-                  p = sym::symbols("p", L_.np);
+    const VectorX x = sym::symbols("x", L_.nx), u = sym::symbols("u", L_.nu),
+                  xn = sym::symbols("x_next", L_.nx), p = sym::symbols("p", L_.np);
     const VectorX um = u.head(L_.nu_model);
     const ocp::Ode f = [this](const VectorX& xa, const VectorX& ua) { return dynamics(xa, ua); };
     const VectorX xe = integrator_.step(f, x, um, dt_expr(u, p));
     if (xe.size() != L_.nx)
-      fail("integrator '" + integrator_.name() + "' returned " + std::to_string(xe.size()) + " states for " +
-           std::to_string(L_.nx));
+      fail("integrator '" + integrator_.name() + "' returned " + std::to_string(xe.size()) +
+           " states for " + std::to_string(L_.nx));
     const VectorX g = xe - xn;
     const VectorX z = concat({&x, &u, &xn, &p});
     const int block = nlp_->add_block("continuity", z, VectorX(0), nullptr, g);
@@ -192,8 +201,9 @@ class Builder {
     Variant v;
     const auto ng = static_cast<std::size_t>(out.rows.g.size());
     if (out.rows.lower.size() != ng || out.rows.upper.size() != ng)
-      fail(what + ": " + std::to_string(ng) + " rows with " + std::to_string(out.rows.lower.size()) +
-           " lower and " + std::to_string(out.rows.upper.size()) + " upper bounds");
+      fail(what + ": " + std::to_string(ng) + " rows with " +
+           std::to_string(out.rows.lower.size()) + " lower and " +
+           std::to_string(out.rows.upper.size()) + " upper bounds");
     for (std::size_t r = 0; r < ng; ++r)
       if (!(out.rows.lower[r] <= out.rows.upper[r]))
         fail(what + ": row " + std::to_string(r) + " has lower bound > upper bound (or NaN)");
@@ -202,9 +212,11 @@ class Builder {
     const VectorX z = concat({&x, &u, &p});
     try {
       if (out.has_cost || ng > 0)
-        v.block = nlp_->add_block(term.family(), z, stage.params, out.has_cost ? &out.cost : nullptr, out.rows.g);
+        v.block = nlp_->add_block(term.family(), z, stage.params,
+                                  out.has_cost ? &out.cost : nullptr, out.rows.g);
       if (out.has_running_cost && with_controls) {
-        // Augmented ODE [x' = f(x, u); q' = L(x, u)], L re-expressed on the integrator's stage states.
+        // Augmented ODE [x' = f(x, u); q' = L(x, u)], L re-expressed on the integrator's stage
+        // states.
         const Expr L = out.running_cost;
         std::vector<Expr> from, to_u;
         for (Eigen::Index i = 0; i < x.size(); ++i) from.push_back(x[i]);
@@ -225,7 +237,8 @@ class Builder {
         xa0.head(nx) = x;
         xa0[nx] = Expr(0.0);
         const VectorX xa1 = integrator_.step(aug, xa0, stage.u, stage.dt);
-        if (xa1.size() != nx + 1) fail(what + ": the integrator returned the wrong number of states");
+        if (xa1.size() != nx + 1)
+          fail(what + ": the integrator returned the wrong number of states");
         const Expr q = xa1[nx];
         v.running_block = nlp_->add_block(term.family(), z, stage.params, &q, VectorX(0));
       }
@@ -275,7 +288,8 @@ class Builder {
       for (const ocp::Box& box : term->boxes()) {
         const std::string what = "term '" + term->family() + "': box on '" + box.variable + "'";
         if (std::isnan(box.lower) || std::isnan(box.upper) || box.lower > box.upper)
-          fail(what + " has lower bound " + std::to_string(box.lower) + " > upper bound " + std::to_string(box.upper));
+          fail(what + " has lower bound " + std::to_string(box.lower) + " > upper bound " +
+               std::to_string(box.upper));
         auto set = [&](int v) {
           lb_[v] = box.lower;
           ub_[v] = box.upper;
@@ -288,14 +302,16 @@ class Builder {
             if (k < N)
               for (int i : idx) set(L_.u(k) + i);
         } else if (box.variable == "dt") {
-          if (!L_.dt_control) fail(what + ": dt is a decision variable only when the horizon is per_interval");
+          if (!L_.dt_control)
+            fail(what + ": dt is a decision variable only when the horizon is per_interval");
           for (int k : nodes)
             if (k < N) set(L_.dt(k));
         } else if (idx = find_all(ps, box.variable); !idx.empty()) {
           for (int i : idx) set(L_.p() + i);
         } else {
-          fail(what + ": unknown variable; states: " + join(xs.names()) + "; controls: " + join(us.names()) +
-               "; parameters: " + join(ps.names()) + (L_.dt_control ? "; and dt" : ""));
+          fail(what + ": unknown variable; states: " + join(xs.names()) +
+               "; controls: " + join(us.names()) + "; parameters: " + join(ps.names()) +
+               (L_.dt_control ? "; and dt" : ""));
         }
       }
     }
@@ -322,11 +338,10 @@ class Builder {
 
 }  // namespace
 
-MultipleShootingDiscretization::MultipleShootingDiscretization(std::unique_ptr<nlp::StagedProblem> nlp,
-                                                               MultipleShootingLayout layout, ocp::Horizon horizon,
-                                                               int T_index, std::vector<std::string> state_names,
-                                                               std::vector<std::string> control_names,
-                                                               std::vector<std::string> parameter_names)
+MultipleShootingDiscretization::MultipleShootingDiscretization(
+    std::unique_ptr<nlp::StagedProblem> nlp, MultipleShootingLayout layout, ocp::Horizon horizon,
+    int T_index, std::vector<std::string> state_names, std::vector<std::string> control_names,
+    std::vector<std::string> parameter_names)
     : nlp_(std::move(nlp)),
       layout_(layout),
       horizon_(horizon),
@@ -338,8 +353,8 @@ MultipleShootingDiscretization::MultipleShootingDiscretization(std::unique_ptr<n
 ocp::Trajectories MultipleShootingDiscretization::trajectories(std::span<const double> z) const {
   const auto& L = layout_;
   if (static_cast<int>(z.size()) != L.n_var())
-    fail("trajectories: the decision vector has " + std::to_string(z.size()) + " entries, expected " +
-         std::to_string(L.n_var()));
+    fail("trajectories: the decision vector has " + std::to_string(z.size()) +
+         " entries, expected " + std::to_string(L.n_var()));
   const int N = L.intervals;
   ocp::Trajectories t;
   t.state_names = state_names_;

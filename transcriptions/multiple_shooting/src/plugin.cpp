@@ -3,5 +3,6 @@
 
 #include "belay/transcriptions/multiple_shooting.hpp"
 
-BELAY_PLUGIN(belay::ocp::Transcription, belay::transcriptions::MultipleShooting, .name = "multiple_shooting",
-             .version = "1.0.0", .doc = "Direct multiple shooting with a symbolic integrator")
+BELAY_PLUGIN(belay::ocp::Transcription, belay::transcriptions::MultipleShooting,
+             .name = "multiple_shooting", .version = "1.0.0",
+             .doc = "Direct multiple shooting with a symbolic integrator")

@@ -46,7 +46,7 @@ class Problem {
   virtual void initial_guess(std::span<double> x0) const = 0;
 
   virtual const Pattern& jacobian_pattern() const = 0;  // n_con x n_var
-  virtual const Pattern& hessian_pattern() const = 0;   // n_var x n_var, lower triangle (row >= col)
+  virtual const Pattern& hessian_pattern() const = 0;  // n_var x n_var, lower triangle (row >= col)
 
   virtual bool eval_f(std::span<const double> x, double& f) = 0;
   virtual bool eval_grad_f(std::span<const double> x, std::span<double> grad) = 0;

@@ -36,8 +36,8 @@ class StagedProblem : public Problem {
   // empty); cost: a scalar (or a null/0x0 SparseExpr for none); g: constraint
   // rows (or empty). Returns the block's id. family names the term family in
   // breakdowns and constraint blocks (e.g. "continuity", "torque_limits").
-  int add_block(std::string family, const sym::VectorX& z, const sym::VectorX& p, const sym::Expr* cost,
-                const sym::VectorX& g);
+  int add_block(std::string family, const sym::VectorX& z, const sym::VectorX& p,
+                const sym::Expr* cost, const sym::VectorX& g);
   // One use of a block: vars[i] is the global index of z[i]; params fill p;
   // g_lb/g_ub bound the block's rows (sizes must match). Returns the first
   // constraint row of this instance (-1 if the block has no rows).

@@ -19,8 +19,8 @@ enum class TimeMode { fixed, free, per_interval };
 struct Horizon {
   int intervals = 0;
   TimeMode mode = TimeMode::fixed;
-  double T = 1.0;  // fixed: the horizon; free: the guess
-  double T_min = 0.0, T_max = 0.0;                   // free
+  double T = 1.0;                                     // fixed: the horizon; free: the guess
+  double T_min = 0.0, T_max = 0.0;                    // free
   double dt_min = 0.0, dt_max = 0.0, dt_guess = 0.0;  // per_interval
 
   int nodes() const { return intervals + 1; }

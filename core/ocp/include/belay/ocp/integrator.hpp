@@ -21,7 +21,8 @@ class Integrator {
 
   virtual ~Integrator() = default;
   virtual std::string name() const = 0;
-  virtual sym::VectorX step(const Ode& f, const sym::VectorX& x, const sym::VectorX& u, const sym::Expr& h) const = 0;
+  virtual sym::VectorX step(const Ode& f, const sym::VectorX& x, const sym::VectorX& u,
+                            const sym::Expr& h) const = 0;
 };
 
 }  // namespace belay::ocp

@@ -34,7 +34,8 @@ class Model {
   // Named quantities of (x, u) for terms; e.g. "energy". Empty by default.
   virtual std::vector<std::string> quantities() const { return {}; }
   // Throws std::out_of_range listing quantities() for an unknown name.
-  virtual sym::VectorX quantity(std::string_view name, const sym::VectorX& x, const sym::VectorX& u) const;
+  virtual sym::VectorX quantity(std::string_view name, const sym::VectorX& x,
+                                const sym::VectorX& u) const;
 };
 
 }  // namespace belay::ocp

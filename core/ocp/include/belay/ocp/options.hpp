@@ -24,7 +24,8 @@ namespace belay::ocp {
 // ---- placement ------------------------------------------------------------------------------
 
 // The "at" option (type any: a string, an integer or a 2-list), with `default_at` (e.g. "all").
-config::Option placement_option(const std::string& default_at = "all", const std::string& name = "at");
+config::Option placement_option(const std::string& default_at = "all",
+                                const std::string& name = "at");
 // The Placement of a validated "at" option. Throws config::ConfigError located at the option
 // for anything that is not one of the forms above.
 Placement placement_from(const config::Options& options, std::string_view name = "at");
@@ -48,7 +49,8 @@ struct Numbers {
 // Reads a number-or-list option; nullopt if it is absent (or null). A ConfigError at the option
 // (or at the bad item) for anything else.
 std::optional<Numbers> numbers_from(const config::Options& options, std::string_view name);
-// Parses one YAML scalar as a number: integers, reals, .inf / -.inf / inf / -inf, .nan. Unquoted only.
+// Parses one YAML scalar as a number: integers, reals, .inf / -.inf / inf / -inf, .nan. Unquoted
+// only.
 std::optional<double> parse_number(const config::Node& node);
 
 // ---- variables --------------------------------------------------------------------------------
@@ -71,22 +73,28 @@ struct VariableSets {
   const VariableSet* states = nullptr;
   const VariableSet* controls = nullptr;
   const VariableSet* parameters = nullptr;
-  static VariableSets of(const Stage& stage) { return {stage.states, stage.controls, stage.parameters}; }
+  static VariableSets of(const Stage& stage) {
+    return {stage.states, stage.controls, stage.parameters};
+  }
 };
 
 // Every name in order, a vector base expanded to its components (q -> q[0], q[1], ...): states
 // first, then controls, then parameters, then "dt". An unknown name (or one of a kind that is
 // not allowed) throws options.error(key, "unknown variable 'foo'; known: ...").
-std::vector<StageVariable> resolve_variables(const std::vector<std::string>& names, const VariableSets& sets,
+std::vector<StageVariable> resolve_variables(const std::vector<std::string>& names,
+                                             const VariableSets& sets,
                                              const config::Options& options, std::string_view key,
                                              VariableKinds allowed = {});
-inline std::vector<StageVariable> resolve_variables(const std::vector<std::string>& names, const Stage& stage,
-                                                    const config::Options& options, std::string_view key,
+inline std::vector<StageVariable> resolve_variables(const std::vector<std::string>& names,
+                                                    const Stage& stage,
+                                                    const config::Options& options,
+                                                    std::string_view key,
                                                     VariableKinds allowed = {}) {
   return resolve_variables(names, VariableSets::of(stage), options, key, allowed);
 }
 // The same for one name (possibly a vector base); nullopt if unknown (no error).
-std::optional<std::vector<StageVariable>> find_variable(std::string_view name, const VariableSets& sets,
+std::optional<std::vector<StageVariable>> find_variable(std::string_view name,
+                                                        const VariableSets& sets,
                                                         VariableKinds allowed = {});
 // The known names of the allowed kinds, "q1, q2, u, dt", for error messages.
 std::string known_variables(const VariableSets& sets, VariableKinds allowed = {});

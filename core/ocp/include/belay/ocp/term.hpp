@@ -70,7 +70,7 @@ struct Stage {
   const VariableSet* states = nullptr;
   const VariableSet* controls = nullptr;    // the model's controls (not dt)
   const VariableSet* parameters = nullptr;  // the problem's parameters ("T" if free)
-  sym::VectorX x;       // states at the node
+  sym::VectorX x;                           // states at the node
   sym::VectorX u;       // controls of the interval that starts at the node (empty at node N)
   sym::Expr dt;         // that interval's length (0 at node N)
   sym::VectorX p;       // problem parameters

@@ -20,11 +20,11 @@ namespace belay::ocp {
 
 // Trajectories read from a decision vector.
 struct Trajectories {
-  std::vector<double> time;          // node times, size N+1
+  std::vector<double> time;  // node times, size N+1
   std::vector<std::string> state_names, control_names, parameter_names;
-  Eigen::MatrixXd x;                 // nx x (N+1)
-  Eigen::MatrixXd u;                 // nu x N (controls incl. "dt" if per-interval)
-  Eigen::VectorXd p;                 // parameters
+  Eigen::MatrixXd x;  // nx x (N+1)
+  Eigen::MatrixXd u;  // nu x N (controls incl. "dt" if per-interval)
+  Eigen::VectorXd p;  // parameters
 };
 
 class Discretization {
@@ -42,8 +42,8 @@ class Transcription {
   virtual ~Transcription() = default;
   virtual std::string name() const = 0;
   // integrator may be null for transcriptions that need none (collocation).
-  virtual std::unique_ptr<Discretization> transcribe(const Problem& problem,
-                                                     std::shared_ptr<const Integrator> integrator) const = 0;
+  virtual std::unique_ptr<Discretization> transcribe(
+      const Problem& problem, std::shared_ptr<const Integrator> integrator) const = 0;
 };
 
 }  // namespace belay::ocp

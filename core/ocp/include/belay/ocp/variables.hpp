@@ -26,7 +26,8 @@ class VariableSet {
   // Throws std::invalid_argument on a duplicate name, lower > upper or NaN.
   int add(std::string name, double lower = -inf, double upper = inf, double guess = 0.0);
   // n components named base[0] .. base[n-1]; returns the index of the first.
-  int add_vector(const std::string& base, int n, double lower = -inf, double upper = inf, double guess = 0.0);
+  int add_vector(const std::string& base, int n, double lower = -inf, double upper = inf,
+                 double guess = 0.0);
 
   int size() const { return static_cast<int>(components_.size()); }
   bool empty() const { return components_.empty(); }

@@ -17,7 +17,8 @@ namespace belay::run {
 // NLP size and the breakdown of rows by term family.
 nlohmann::json nlp_summary(nlp::StagedProblem& nlp);
 
-nlohmann::json result_json(const Setup& setup, ocp::Discretization& disc, const nlp::Result& result);
+nlohmann::json result_json(const Setup& setup, ocp::Discretization& disc,
+                           const nlp::Result& result);
 
 // Writes result.json, states.csv, controls.csv (and parameters in the JSON) into dir (created).
 void write_result(const std::filesystem::path& dir, const Setup& setup, ocp::Discretization& disc,

@@ -8,13 +8,12 @@
 // a config::ConfigError with file, line, key and what was expected.
 //
 //   model:         {plugin: cart_pole, options: {...}}
-//   horizon:       {intervals: 100, time: fixed, T: 2}        # or free (T, T_bounds) / per_interval (dt_bounds, dt_guess)
-//   schedule:      [{action: D, intervals: 10}, {actions: [D, F], intervals: 10, repeat: 4}]
-//   states:        {q1: {lower: -2, upper: 2, guess: 0}}      # overrides of the model's bounds and guesses
-//   controls:      {u: {lower: -20, upper: 20}}
-//   guess:         {states: {from: [...], to: [...]}, controls: {value: [...]}}
-//   terms:         [{plugin: initial_state, options: {...}}, ...]
-//   transcription: {plugin: multiple_shooting, options: {}}
+//   horizon:       {intervals: 100, time: fixed, T: 2}        # or free (T, T_bounds) /
+//   per_interval (dt_bounds, dt_guess) schedule:      [{action: D, intervals: 10}, {actions: [D,
+//   F], intervals: 10, repeat: 4}] states:        {q1: {lower: -2, upper: 2, guess: 0}}      #
+//   overrides of the model's bounds and guesses controls:      {u: {lower: -20, upper: 20}} guess:
+//   {states: {from: [...], to: [...]}, controls: {value: [...]}} terms:         [{plugin:
+//   initial_state, options: {...}}, ...] transcription: {plugin: multiple_shooting, options: {}}
 //   integrator:    {plugin: rk4, options: {substeps: 1}}
 //   solver:        {plugin: ipopt, options: {tol: 1.0e-8}}
 #pragma once

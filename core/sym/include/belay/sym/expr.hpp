@@ -141,54 +141,128 @@ Expr make(Op op, const Expr& a);
 Expr make(Op op, const Expr& a, const Expr& b);
 Expr make(Op op, const Expr& a, const Expr& b, const Expr& c);
 
-inline Expr operator+(const Expr& a, const Expr& b) { return make(Op::Add, a, b); }
-inline Expr operator-(const Expr& a, const Expr& b) { return make(Op::Sub, a, b); }
-inline Expr operator*(const Expr& a, const Expr& b) { return make(Op::Mul, a, b); }
-inline Expr operator/(const Expr& a, const Expr& b) { return make(Op::Div, a, b); }
-inline Expr operator-(const Expr& a) { return make(Op::Neg, a); }
-inline Expr operator+(const Expr& a) { return a; }
+inline Expr operator+(const Expr& a, const Expr& b) {
+  return make(Op::Add, a, b);
+}
+inline Expr operator-(const Expr& a, const Expr& b) {
+  return make(Op::Sub, a, b);
+}
+inline Expr operator*(const Expr& a, const Expr& b) {
+  return make(Op::Mul, a, b);
+}
+inline Expr operator/(const Expr& a, const Expr& b) {
+  return make(Op::Div, a, b);
+}
+inline Expr operator-(const Expr& a) {
+  return make(Op::Neg, a);
+}
+inline Expr operator+(const Expr& a) {
+  return a;
+}
 
 // Comparisons build expressions (1 or 0); they do not decide anything at trace time.
-inline Expr operator<(const Expr& a, const Expr& b) { return make(Op::Lt, a, b); }
-inline Expr operator<=(const Expr& a, const Expr& b) { return make(Op::Le, a, b); }
-inline Expr operator>(const Expr& a, const Expr& b) { return make(Op::Lt, b, a); }
-inline Expr operator>=(const Expr& a, const Expr& b) { return make(Op::Le, b, a); }
-inline Expr operator==(const Expr& a, const Expr& b) { return make(Op::Eq, a, b); }
-inline Expr operator!=(const Expr& a, const Expr& b) { return make(Op::Ne, a, b); }
+inline Expr operator<(const Expr& a, const Expr& b) {
+  return make(Op::Lt, a, b);
+}
+inline Expr operator<=(const Expr& a, const Expr& b) {
+  return make(Op::Le, a, b);
+}
+inline Expr operator>(const Expr& a, const Expr& b) {
+  return make(Op::Lt, b, a);
+}
+inline Expr operator>=(const Expr& a, const Expr& b) {
+  return make(Op::Le, b, a);
+}
+inline Expr operator==(const Expr& a, const Expr& b) {
+  return make(Op::Eq, a, b);
+}
+inline Expr operator!=(const Expr& a, const Expr& b) {
+  return make(Op::Ne, a, b);
+}
 // Logic on 0/1 expressions. Deliberately functions, not overloads of && || !:
 // those would lose short-circuiting and make Eigen's own `bool || (a == b)`
 // tests ambiguous.
-inline Expr logic_and(const Expr& a, const Expr& b) { return make(Op::And, a, b); }
-inline Expr logic_or(const Expr& a, const Expr& b) { return make(Op::Or, a, b); }
-inline Expr logic_not(const Expr& a) { return make(Op::Not, a); }
+inline Expr logic_and(const Expr& a, const Expr& b) {
+  return make(Op::And, a, b);
+}
+inline Expr logic_or(const Expr& a, const Expr& b) {
+  return make(Op::Or, a, b);
+}
+inline Expr logic_not(const Expr& a) {
+  return make(Op::Not, a);
+}
 
 // Math functions, found by argument-dependent lookup from templated code
 // (`using std::sin; sin(x)` works for double and Expr alike).
-inline Expr sqrt(const Expr& a) { return make(Op::Sqrt, a); }
-inline Expr sin(const Expr& a) { return make(Op::Sin, a); }
-inline Expr cos(const Expr& a) { return make(Op::Cos, a); }
-inline Expr tan(const Expr& a) { return make(Op::Tan, a); }
-inline Expr asin(const Expr& a) { return make(Op::Asin, a); }
-inline Expr acos(const Expr& a) { return make(Op::Acos, a); }
-inline Expr atan(const Expr& a) { return make(Op::Atan, a); }
-inline Expr atan2(const Expr& y, const Expr& x) { return make(Op::Atan2, y, x); }
-inline Expr exp(const Expr& a) { return make(Op::Exp, a); }
-inline Expr log(const Expr& a) { return make(Op::Log, a); }
-inline Expr pow(const Expr& a, const Expr& b) { return make(Op::Pow, a, b); }
-inline Expr abs(const Expr& a) { return make(Op::Abs, a); }
-inline Expr fabs(const Expr& a) { return make(Op::Abs, a); }
-inline Expr fmin(const Expr& a, const Expr& b) { return make(Op::Fmin, a, b); }
-inline Expr fmax(const Expr& a, const Expr& b) { return make(Op::Fmax, a, b); }
-inline Expr tanh(const Expr& a) { return make(Op::Tanh, a); }
-inline Expr sign(const Expr& a) { return make(Op::Sign, a); }
-inline Expr sq(const Expr& a) { return make(Op::Sq, a); }
+inline Expr sqrt(const Expr& a) {
+  return make(Op::Sqrt, a);
+}
+inline Expr sin(const Expr& a) {
+  return make(Op::Sin, a);
+}
+inline Expr cos(const Expr& a) {
+  return make(Op::Cos, a);
+}
+inline Expr tan(const Expr& a) {
+  return make(Op::Tan, a);
+}
+inline Expr asin(const Expr& a) {
+  return make(Op::Asin, a);
+}
+inline Expr acos(const Expr& a) {
+  return make(Op::Acos, a);
+}
+inline Expr atan(const Expr& a) {
+  return make(Op::Atan, a);
+}
+inline Expr atan2(const Expr& y, const Expr& x) {
+  return make(Op::Atan2, y, x);
+}
+inline Expr exp(const Expr& a) {
+  return make(Op::Exp, a);
+}
+inline Expr log(const Expr& a) {
+  return make(Op::Log, a);
+}
+inline Expr pow(const Expr& a, const Expr& b) {
+  return make(Op::Pow, a, b);
+}
+inline Expr abs(const Expr& a) {
+  return make(Op::Abs, a);
+}
+inline Expr fabs(const Expr& a) {
+  return make(Op::Abs, a);
+}
+inline Expr fmin(const Expr& a, const Expr& b) {
+  return make(Op::Fmin, a, b);
+}
+inline Expr fmax(const Expr& a, const Expr& b) {
+  return make(Op::Fmax, a, b);
+}
+inline Expr tanh(const Expr& a) {
+  return make(Op::Tanh, a);
+}
+inline Expr sign(const Expr& a) {
+  return make(Op::Sign, a);
+}
+inline Expr sq(const Expr& a) {
+  return make(Op::Sq, a);
+}
 // Branch-free selection: c != 0 ? a : b. Both branches are always evaluated.
-inline Expr if_else(const Expr& c, const Expr& a, const Expr& b) { return make(Op::IfElse, c, a, b); }
+inline Expr if_else(const Expr& c, const Expr& a, const Expr& b) {
+  return make(Op::IfElse, c, a, b);
+}
 
 // Numeric twins, so templated code can call sq/sign/if_else for any scalar.
-inline double sq(double a) { return a * a; }
-inline double sign(double a) { return a > 0 ? 1.0 : (a < 0 ? -1.0 : 0.0); }
-inline double if_else(double c, double a, double b) { return c != 0 ? a : b; }
+inline double sq(double a) {
+  return a * a;
+}
+inline double sign(double a) {
+  return a > 0 ? 1.0 : (a < 0 ? -1.0 : 0.0);
+}
+inline double if_else(double c, double a, double b) {
+  return c != 0 ? a : b;
+}
 
 std::ostream& operator<<(std::ostream& os, const Expr& e);
 

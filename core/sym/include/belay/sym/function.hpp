@@ -42,7 +42,7 @@ struct SparseExpr {
   template <typename Derived>
   SparseExpr(const Eigen::MatrixBase<Derived>& m)  // NOLINT(google-explicit-constructor)
       : SparseExpr(MatrixX(m)) {}
-  SparseExpr(const MatrixX& m);  // NOLINT(google-explicit-constructor)
+  SparseExpr(const MatrixX& m);    // NOLINT(google-explicit-constructor)
   SparseExpr(const Expr& scalar);  // NOLINT(google-explicit-constructor)
 
   int rows() const { return sparsity.rows(); }

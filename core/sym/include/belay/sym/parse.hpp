@@ -8,8 +8,8 @@
 //   additive   := term (('+' | '-') term)*
 //   term       := unary (('*' | '/') unary)*
 //   unary      := ('-' | '+' | '!') unary | power
-//   power      := primary (('^' | '**') unary)?                                  (right-associative)
-//   primary    := number | name | function '(' formula (',' formula)* ')' | '(' formula ')'
+//   power      := primary (('^' | '**') unary)? (right-associative) primary    := number | name |
+//   function '(' formula (',' formula)* ')' | '(' formula ')'
 // so -x^2 = -(x^2), 2^3^2 = 2^(3^2) and 2^-1 = 0.5.
 //
 // Numbers: 3, 0.5, .5, 1e-3, 2.5E+4. Names: identifiers made of letters, digits and '_', joined by

@@ -38,9 +38,12 @@ class CartPole : public ocp::Model {
   std::string name() const override { return "cart_pole"; }
   ocp::VariableSet states() const override;
   ocp::VariableSet controls() const override;
-  sym::VectorX dynamics(const sym::VectorX& x, const sym::VectorX& u) const override { return rhs(x, u); }
+  sym::VectorX dynamics(const sym::VectorX& x, const sym::VectorX& u) const override {
+    return rhs(x, u);
+  }
   std::vector<std::string> quantities() const override { return {"energy"}; }
-  sym::VectorX quantity(std::string_view name, const sym::VectorX& x, const sym::VectorX& u) const override;
+  sym::VectorX quantity(std::string_view name, const sym::VectorX& x,
+                        const sym::VectorX& u) const override;
 
   template <class S>
   Vec<S> rhs(const Vec<S>& x, const Vec<S>& u) const {
@@ -53,7 +56,8 @@ class CartPole : public ocp::Model {
     dx[0] = dq1;
     dx[1] = dq2;
     dx[2] = (l * m2 * s * dq2 * dq2 + u[0] + m2 * g * c * s) / (m1 + m2 * (1.0 - c * c));
-    dx[3] = -(l * m2 * c * s * dq2 * dq2 + u[0] * c + (m1 + m2) * g * s) / (l * m1 + l * m2 * (1.0 - c * c));
+    dx[3] = -(l * m2 * c * s * dq2 * dq2 + u[0] * c + (m1 + m2) * g * s) /
+            (l * m1 + l * m2 * (1.0 - c * c));
     return dx;
   }
   // Total mechanical energy (pole a point mass at the tip; potential 0 at the pivot).
@@ -80,7 +84,9 @@ class VanDerPol : public ocp::Model {
   std::string name() const override { return "van_der_pol"; }
   ocp::VariableSet states() const override;
   ocp::VariableSet controls() const override;
-  sym::VectorX dynamics(const sym::VectorX& x, const sym::VectorX& u) const override { return rhs(x, u); }
+  sym::VectorX dynamics(const sym::VectorX& x, const sym::VectorX& u) const override {
+    return rhs(x, u);
+  }
 
   template <class S>
   Vec<S> rhs(const Vec<S>& x, const Vec<S>& u) const {
@@ -107,7 +113,9 @@ class Brachistochrone : public ocp::Model {
   std::string name() const override { return "brachistochrone"; }
   ocp::VariableSet states() const override;
   ocp::VariableSet controls() const override;
-  sym::VectorX dynamics(const sym::VectorX& x, const sym::VectorX& u) const override { return rhs(x, u); }
+  sym::VectorX dynamics(const sym::VectorX& x, const sym::VectorX& u) const override {
+    return rhs(x, u);
+  }
 
   template <class S>
   Vec<S> rhs(const Vec<S>& x, const Vec<S>& u) const {
@@ -145,7 +153,9 @@ class HangingChain : public ocp::Model {
   std::string name() const override { return "hanging_chain"; }
   ocp::VariableSet states() const override;
   ocp::VariableSet controls() const override;
-  sym::VectorX dynamics(const sym::VectorX& x, const sym::VectorX& u) const override { return rhs(x, u); }
+  sym::VectorX dynamics(const sym::VectorX& x, const sym::VectorX& u) const override {
+    return rhs(x, u);
+  }
   // The rest state along x of the card: p_i = (i L, 0, 0), v_i = 0, pe = ((n+1) L, 0, 0).
   Eigen::VectorXd rest_state() const;
 
@@ -171,7 +181,9 @@ class HangingChain : public ocp::Model {
     for (int i = 1; i <= n; ++i)
       for (int j = 0; j < 3; ++j) {
         dx[3 * (i - 1) + j] = x[3 * n + 3 * (i - 1) + j];
-        S a = (f[static_cast<std::size_t>(3 * (i + 1) + j)] - f[static_cast<std::size_t>(3 * i + j)]) / p_.m;
+        S a = (f[static_cast<std::size_t>(3 * (i + 1) + j)] -
+               f[static_cast<std::size_t>(3 * i + j)]) /
+              p_.m;
         if (j == 2) a = a - p_.g;
         dx[3 * n + 3 * (i - 1) + j] = a;
       }

@@ -115,7 +115,8 @@ inline S axis_dot(AxisKind kind, const Vector3<S>& u, const Vector3<S>& x) {
 
 // data.liMi[i] = placement_i * M_joint(q).
 template <typename S, typename DQ>
-inline void joint_calc(const Joint& jt, Data<S>& data, JointIndex i, const Eigen::MatrixBase<DQ>& q) {
+inline void joint_calc(const Joint& jt, Data<S>& data, JointIndex i,
+                       const Eigen::MatrixBase<DQ>& q) {
   using std::cos;
   using std::sin;
   const SE3<S>& P = data.joint_placement[i];
@@ -167,7 +168,8 @@ inline void joint_calc(const Joint& jt, Data<S>& data, JointIndex i, const Eigen
 
 // S_i * x_i (the joint's velocity-segment of x mapped to a local motion).
 template <typename S, typename DV>
-inline Motion<S> joint_motion(const Joint& jt, const Vector3<S>& u, const Eigen::MatrixBase<DV>& x) {
+inline Motion<S> joint_motion(const Joint& jt, const Vector3<S>& u,
+                              const Eigen::MatrixBase<DV>& x) {
   const int iv = jt.idx_v;
   switch (jt.type) {
     case JointType::FreeFlyer: {
@@ -208,7 +210,8 @@ inline Motion<S> joint_subspace_column(const Joint& jt, const Vector3<S>& u, int
 
 // out.segment(idx_v, nv) = S_i^T f.
 template <typename S, typename DOut>
-inline void joint_project(const Joint& jt, const Vector3<S>& u, const Force<S>& f, DOut&& out, Eigen::Index row) {
+inline void joint_project(const Joint& jt, const Vector3<S>& u, const Force<S>& f, DOut&& out,
+                          Eigen::Index row) {
   switch (jt.type) {
     case JointType::FreeFlyer:
       for (int k = 0; k < 6; ++k) out(row + k) = f[k];
@@ -305,8 +308,8 @@ inline SE3<S> frame_in_world(const Model& model, const Data<S>& data, FrameIndex
 
 inline void check_frame(const Model& model, FrameIndex fid, const char* where) {
   if (fid >= model.nframes()) {
-    throw InputError(std::string(where) + ": frame index " + std::to_string(fid) + " out of range (model has " +
-                     std::to_string(model.nframes()) + " frames)");
+    throw InputError(std::string(where) + ": frame index " + std::to_string(fid) +
+                     " out of range (model has " + std::to_string(model.nframes()) + " frames)");
   }
 }
 
@@ -338,7 +341,8 @@ void forward_kinematics(const Model& model, Data<S>& data, const Eigen::MatrixBa
   for (std::size_t i = 1; i < joints.size(); ++i) {
     const Joint& jt = joints[i];
     detail::joint_calc(jt, data, i, q);
-    data.oMi[i] = jt.parent > 0 ? detail::li_compose<S>(jt, data.oMi[jt.parent], data.liMi[i]) : data.liMi[i];
+    data.oMi[i] =
+        jt.parent > 0 ? detail::li_compose<S>(jt, data.oMi[jt.parent], data.liMi[i]) : data.liMi[i];
   }
 }
 
@@ -393,7 +397,8 @@ void forward_kinematics(const Model& model, Data<S>& data, const Eigen::MatrixBa
 // data.oMf for every frame (after forward_kinematics).
 template <typename S>
 void update_frame_placements(const Model& model, Data<S>& data) {
-  for (FrameIndex k = 0; k < model.nframes(); ++k) data.oMf[k] = detail::frame_in_world(model, data, k);
+  for (FrameIndex k = 0; k < model.nframes(); ++k)
+    data.oMf[k] = detail::frame_in_world(model, data, k);
 }
 
 // Placement of one frame in the world (after forward_kinematics); also stored in data.oMf.
@@ -406,13 +411,15 @@ const SE3<S>& frame_placement(const Model& model, Data<S>& data, FrameIndex fid)
 
 // Forward kinematics and the WORLD Jacobian of every joint: data.J (6 x nv).
 template <typename S, typename DQ>
-const Matrix6X<S>& compute_joint_jacobians(const Model& model, Data<S>& data, const Eigen::MatrixBase<DQ>& q) {
+const Matrix6X<S>& compute_joint_jacobians(const Model& model, Data<S>& data,
+                                           const Eigen::MatrixBase<DQ>& q) {
   forward_kinematics(model, data, q);
   const auto& joints = model.joints();
   for (std::size_t i = 1; i < joints.size(); ++i) {
     const Joint& jt = joints[i];
     for (int k = 0; k < jt.nv; ++k)
-      data.J.col(jt.idx_v + k) = data.oMi[i].act_motion(detail::joint_subspace_column<S>(jt, data.axis[i], k));
+      data.J.col(jt.idx_v + k) =
+          data.oMi[i].act_motion(detail::joint_subspace_column<S>(jt, data.axis[i], k));
   }
   return data.J;
 }
@@ -435,7 +442,8 @@ void get_frame_jacobian(const Model& model, const Data<S>& data, FrameIndex fid,
 }
 
 template <typename S>
-Matrix6X<S> get_frame_jacobian(const Model& model, const Data<S>& data, FrameIndex fid, ReferenceFrame rf) {
+Matrix6X<S> get_frame_jacobian(const Model& model, const Data<S>& data, FrameIndex fid,
+                               ReferenceFrame rf) {
   Matrix6X<S> J(6, model.nv());
   get_frame_jacobian(model, data, fid, rf, J);
   return J;
@@ -444,8 +452,8 @@ Matrix6X<S> get_frame_jacobian(const Model& model, const Data<S>& data, FrameInd
 // Forward kinematics and one frame Jacobian (only the supporting joints' columns
 // are computed; data.J is not touched). J is resized to 6 x nv.
 template <typename S, typename DQ>
-void compute_frame_jacobian(const Model& model, Data<S>& data, const Eigen::MatrixBase<DQ>& q, FrameIndex fid,
-                            ReferenceFrame rf, Matrix6X<S>& J) {
+void compute_frame_jacobian(const Model& model, Data<S>& data, const Eigen::MatrixBase<DQ>& q,
+                            FrameIndex fid, ReferenceFrame rf, Matrix6X<S>& J) {
   detail::check_frame(model, fid, "compute_frame_jacobian");
   forward_kinematics(model, data, q);
   if (J.cols() != model.nv()) J.resize(6, model.nv());
@@ -468,8 +476,9 @@ void compute_frame_jacobian(const Model& model, Data<S>& data, const Eigen::Matr
 }
 
 template <typename S, typename DQ>
-Matrix6X<S> compute_frame_jacobian(const Model& model, Data<S>& data, const Eigen::MatrixBase<DQ>& q,
-                                   FrameIndex fid, ReferenceFrame rf) {
+Matrix6X<S> compute_frame_jacobian(const Model& model, Data<S>& data,
+                                   const Eigen::MatrixBase<DQ>& q, FrameIndex fid,
+                                   ReferenceFrame rf) {
   Matrix6X<S> J(6, model.nv());
   compute_frame_jacobian(model, data, q, fid, rf, J);
   return J;
@@ -477,8 +486,8 @@ Matrix6X<S> compute_frame_jacobian(const Model& model, Data<S>& data, const Eige
 
 namespace detail {
 template <typename S>
-inline Motion<S> express_frame_motion(const Model& model, const Data<S>& data, FrameIndex fid, ReferenceFrame rf,
-                                      const Motion<S>& m_joint) {
+inline Motion<S> express_frame_motion(const Model& model, const Data<S>& data, FrameIndex fid,
+                                      ReferenceFrame rf, const Motion<S>& m_joint) {
   const Frame& fr = model.frames()[fid];
   switch (rf) {
     case ReferenceFrame::World:
@@ -497,16 +506,20 @@ inline Motion<S> express_frame_motion(const Model& model, const Data<S>& data, F
 
 // Spatial velocity of a frame in rf (after forward_kinematics(q, v)).
 template <typename S>
-Motion<S> get_frame_velocity(const Model& model, const Data<S>& data, FrameIndex fid, ReferenceFrame rf) {
+Motion<S> get_frame_velocity(const Model& model, const Data<S>& data, FrameIndex fid,
+                             ReferenceFrame rf) {
   detail::check_frame(model, fid, "get_frame_velocity");
-  return detail::express_frame_motion(model, data, fid, rf, data.v[model.frames()[fid].parent_joint]);
+  return detail::express_frame_motion(model, data, fid, rf,
+                                      data.v[model.frames()[fid].parent_joint]);
 }
 
 // Spatial acceleration of a frame in rf (after forward_kinematics(q, v, a)).
 template <typename S>
-Motion<S> get_frame_acceleration(const Model& model, const Data<S>& data, FrameIndex fid, ReferenceFrame rf) {
+Motion<S> get_frame_acceleration(const Model& model, const Data<S>& data, FrameIndex fid,
+                                 ReferenceFrame rf) {
   detail::check_frame(model, fid, "get_frame_acceleration");
-  return detail::express_frame_motion(model, data, fid, rf, data.a[model.frames()[fid].parent_joint]);
+  return detail::express_frame_motion(model, data, fid, rf,
+                                      data.a[model.frames()[fid].parent_joint]);
 }
 
 // Classical acceleration (Pinocchio getFrameClassicalAcceleration): the spatial
@@ -539,7 +552,8 @@ const VectorX<S>& rnea(const Model& model, Data<S>& data, const Eigen::MatrixBas
 
 // h(q, v) = rnea(q, v, 0). Result in data.nle.
 template <typename S, typename DQ, typename DV>
-const VectorX<S>& nonlinear_effects(const Model& model, Data<S>& data, const Eigen::MatrixBase<DQ>& q,
+const VectorX<S>& nonlinear_effects(const Model& model, Data<S>& data,
+                                    const Eigen::MatrixBase<DQ>& q,
                                     const Eigen::MatrixBase<DV>& v) {
   check_sizes(model, q.size(), v.size(), -1, "nonlinear_effects");
   detail::check_finite(q, "nonlinear_effects", "q");
@@ -550,7 +564,8 @@ const VectorX<S>& nonlinear_effects(const Model& model, Data<S>& data, const Eig
 
 // g(q) = rnea(q, 0, 0). Result in data.g.
 template <typename S, typename DQ>
-const VectorX<S>& generalized_gravity(const Model& model, Data<S>& data, const Eigen::MatrixBase<DQ>& q) {
+const VectorX<S>& generalized_gravity(const Model& model, Data<S>& data,
+                                      const Eigen::MatrixBase<DQ>& q) {
   check_sizes(model, q.size(), -1, -1, "generalized_gravity");
   detail::check_finite(q, "generalized_gravity", "q");
   detail::rnea_impl<false, false>(model, data, q, q, q, data.g);
@@ -575,7 +590,8 @@ const MatrixX<S>& crba(const Model& model, Data<S>& data, const Eigen::MatrixBas
     for (int k = 0; k < jt.nv; ++k) {
       const Eigen::Index col = jt.idx_v + k;
       Force<S> f = Yc * detail::joint_subspace_column<S>(jt, data.axis[i], k);
-      for (int r = 0; r < jt.nv; ++r) data.M(jt.idx_v + r, col) = detail::joint_project_row<S>(jt, data.axis[i], f, r);
+      for (int r = 0; r < jt.nv; ++r)
+        data.M(jt.idx_v + r, col) = detail::joint_project_row<S>(jt, data.axis[i], f, r);
       for (JointIndex j = i; joints[j].parent > 0; j = joints[j].parent) {
         f = detail::li_act_force<S>(joints[j], data.liMi[j], f);
         const JointIndex p = joints[j].parent;
@@ -587,7 +603,8 @@ const MatrixX<S>& crba(const Model& model, Data<S>& data, const Eigen::MatrixBas
         }
       }
     }
-    if (jt.parent > 0) data.Ycrb[jt.parent] += detail::li_act_inertia<S>(jt, data.liMi[i], data.Ycrb[i]);
+    if (jt.parent > 0)
+      data.Ycrb[jt.parent] += detail::li_act_inertia<S>(jt, data.liMi[i], data.Ycrb[i]);
   }
   return data.M;
 }
@@ -597,7 +614,8 @@ const MatrixX<S>& crba(const Model& model, Data<S>& data, const Eigen::MatrixBas
 
 // Whole-body centre of mass in the world (data.com) and mass (data.mass); also oMi.
 template <typename S, typename DQ>
-const Vector3<S>& center_of_mass(const Model& model, Data<S>& data, const Eigen::MatrixBase<DQ>& q) {
+const Vector3<S>& center_of_mass(const Model& model, Data<S>& data,
+                                 const Eigen::MatrixBase<DQ>& q) {
   forward_kinematics(model, data, q);
   S mass = S(0);
   Vector3<S> mc = Vector3<S>::Zero();
@@ -614,12 +632,14 @@ const Vector3<S>& center_of_mass(const Model& model, Data<S>& data, const Eigen:
 // Jacobian of the centre of mass (world axes, 3 x nv) in data.Jcom; also data.com
 // and data.mass (data.f is used as scratch).
 template <typename S, typename DQ>
-const Eigen::Matrix<S, 3, Eigen::Dynamic>& jacobian_center_of_mass(const Model& model, Data<S>& data,
-                                                                    const Eigen::MatrixBase<DQ>& q) {
+const Eigen::Matrix<S, 3, Eigen::Dynamic>& jacobian_center_of_mass(const Model& model,
+                                                                   Data<S>& data,
+                                                                   const Eigen::MatrixBase<DQ>& q) {
   forward_kinematics(model, data, q);
   const auto& joints = model.joints();
   const std::size_t nj = joints.size();
-  // Subtree mass and first moment (world), accumulated leaves to root in data.f (linear: m c, angular[0]: m).
+  // Subtree mass and first moment (world), accumulated leaves to root in data.f (linear: m c,
+  // angular[0]: m).
   std::vector<Force<S>>& acc = data.f;
   for (std::size_t i = 0; i < nj; ++i) acc[i].setZero();
   for (std::size_t i = 1; i < nj; ++i) {
@@ -644,7 +664,8 @@ const Eigen::Matrix<S, 3, Eigen::Dynamic>& jacobian_center_of_mass(const Model& 
     const Vector3<S> mci = acc[i].template head<3>();
     const S mi = acc[i][3];
     for (int k = 0; k < jt.nv; ++k) {
-      const Motion<S> c = data.oMi[i].act_motion(detail::joint_subspace_column<S>(jt, data.axis[i], k));
+      const Motion<S> c =
+          data.oMi[i].act_motion(detail::joint_subspace_column<S>(jt, data.axis[i], k));
       data.Jcom.col(jt.idx_v + k) = (mi * lin(c) + cross<S>(ang(c), mci)) * inv_mass;
     }
   }
@@ -655,7 +676,8 @@ const Eigen::Matrix<S, 3, Eigen::Dynamic>& jacobian_center_of_mass(const Model& 
 
 // Kinetic energy 1/2 v^T M(q) v (data.kinetic_energy); runs forward_kinematics(q, v).
 template <typename S, typename DQ, typename DV>
-S kinetic_energy(const Model& model, Data<S>& data, const Eigen::MatrixBase<DQ>& q, const Eigen::MatrixBase<DV>& v) {
+S kinetic_energy(const Model& model, Data<S>& data, const Eigen::MatrixBase<DQ>& q,
+                 const Eigen::MatrixBase<DV>& v) {
   forward_kinematics(model, data, q, v);
   S T = S(0);
   for (std::size_t i = 1; i < model.njoints(); ++i) T += data.inertia[i].vtiv(data.v[i]);

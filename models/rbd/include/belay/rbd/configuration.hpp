@@ -31,18 +31,23 @@ namespace belay::rbd {
 
 namespace detail {
 
-inline double select(bool c, double a, double b) { return c ? a : b; }
+inline double select(bool c, double a, double b) {
+  return c ? a : b;
+}
 template <typename S>
 inline S select(const S& c, const S& a, const S& b) {
   return if_else(c, a, b);  // ADL: belay::sym::if_else for Expr
 }
 
 // Taylor threshold of Pinocchio (TaylorSeriesExpansion<double>::precision<3>()).
-inline double taylor_precision() { return std::cbrt(std::numeric_limits<double>::epsilon()); }
+inline double taylor_precision() {
+  return std::cbrt(std::numeric_limits<double>::epsilon());
+}
 
 // Hamilton product, quaternions stored (x, y, z, w).
 template <typename S>
-inline Eigen::Matrix<S, 4, 1> quat_mul(const Eigen::Matrix<S, 4, 1>& a, const Eigen::Matrix<S, 4, 1>& b) {
+inline Eigen::Matrix<S, 4, 1> quat_mul(const Eigen::Matrix<S, 4, 1>& a,
+                                       const Eigen::Matrix<S, 4, 1>& b) {
   Eigen::Matrix<S, 4, 1> r;
   r[0] = a[3] * b[0] + b[3] * a[0] + (a[1] * b[2] - a[2] * b[1]);
   r[1] = a[3] * b[1] + b[3] * a[1] + (a[2] * b[0] - a[0] * b[2]);
@@ -56,7 +61,8 @@ inline Eigen::Matrix<S, 4, 1> quat_mul(const Eigen::Matrix<S, 4, 1>& a, const Ei
 Eigen::VectorXd neutral(const Model& model);
 
 template <typename S, typename DQ, typename DV>
-VectorX<S> integrate(const Model& model, const Eigen::MatrixBase<DQ>& q, const Eigen::MatrixBase<DV>& v) {
+VectorX<S> integrate(const Model& model, const Eigen::MatrixBase<DQ>& q,
+                     const Eigen::MatrixBase<DV>& v) {
   using std::cos;
   using std::sin;
   using std::sqrt;
@@ -81,7 +87,8 @@ VectorX<S> integrate(const Model& model, const Eigen::MatrixBase<DQ>& q, const E
         const S alpha_wxv = detail::select(small, S(0.5) - t2 / S(24), (S(1) - ct) / t2s);
         const S alpha_v = detail::select(small, S(1) - t2 / S(6), st / t);
         const S alpha_w = detail::select(small, S(1) / S(6) - t2 / S(120), (S(1) - st / t) / t2s);
-        const Vector3<S> trans = alpha_v * u + (alpha_w * w.dot(u)) * w + alpha_wxv * cross<S>(w, u);
+        const Vector3<S> trans =
+            alpha_v * u + (alpha_w * w.dot(u)) * w + alpha_wxv * cross<S>(w, u);
         const S x = q[iq + 3], y = q[iq + 4], z = q[iq + 5], qw = q[iq + 6];
         const Matrix3<S> R0 = quat_to_matrix<S>(x, y, z, qw);
         const Vector3<S> p1 = Vector3<S>(q[iq], q[iq + 1], q[iq + 2]) + R0 * trans;
@@ -121,7 +128,8 @@ VectorX<S> integrate(const Model& model, const Eigen::MatrixBase<DQ>& q, const E
 }
 
 template <typename S, typename DQ0, typename DQ1>
-VectorX<S> difference(const Model& model, const Eigen::MatrixBase<DQ0>& q0, const Eigen::MatrixBase<DQ1>& q1) {
+VectorX<S> difference(const Model& model, const Eigen::MatrixBase<DQ0>& q0,
+                      const Eigen::MatrixBase<DQ1>& q1) {
   using std::atan2;
   using std::cos;
   using std::sin;
@@ -138,7 +146,8 @@ VectorX<S> difference(const Model& model, const Eigen::MatrixBase<DQ0>& q0, cons
     const int iq = jt.idx_q, iv = jt.idx_v;
     switch (jt.type) {
       case JointType::FreeFlyer: {
-        const Eigen::Matrix<S, 4, 1> a(-q0[iq + 3], -q0[iq + 4], -q0[iq + 5], q0[iq + 6]);  // conjugate
+        const Eigen::Matrix<S, 4, 1> a(-q0[iq + 3], -q0[iq + 4], -q0[iq + 5],
+                                       q0[iq + 6]);  // conjugate
         const Eigen::Matrix<S, 4, 1> b(q1[iq + 3], q1[iq + 4], q1[iq + 5], q1[iq + 6]);
         Eigen::Matrix<S, 4, 1> dq = detail::quat_mul<S>(a, b);
         const S sgn = detail::select(dq[3] < S(0), S(-1), S(1));
@@ -148,8 +157,8 @@ VectorX<S> difference(const Model& model, const Eigen::MatrixBase<DQ0>& q0, cons
         const S cw = dq[3];
         const S theta = S(2) * atan2(n, cw);
         const S cw_safe = detail::select(cw < prec, S(1), cw);
-        const S k = detail::select(n < prec, S(2) / cw_safe - S(2) * n2 / (S(3) * cw_safe * cw_safe * cw_safe),
-                                   theta / n);
+        const S k = detail::select(
+            n < prec, S(2) / cw_safe - S(2) * n2 / (S(3) * cw_safe * cw_safe * cw_safe), theta / n);
         const Vector3<S> w(k * dq[0], k * dq[1], k * dq[2]);
         const Matrix3<S> R0 = quat_to_matrix<S>(q0[iq + 3], q0[iq + 4], q0[iq + 5], q0[iq + 6]);
         const Vector3<S> dp(q1[iq] - q0[iq], q1[iq + 1] - q0[iq + 1], q1[iq + 2] - q0[iq + 2]);
@@ -159,9 +168,10 @@ VectorX<S> difference(const Model& model, const Eigen::MatrixBase<DQ0>& q0, cons
         const S st = sin(theta), ct = cos(theta);
         const S omc = detail::select(small, S(1), S(1) - ct);
         const S ts = detail::select(small, S(1), theta);
-        const S alpha = detail::select(small, S(1) - t2 / S(12) - t2 * t2 / S(720), ts * st / (S(2) * omc));
-        const S beta =
-            detail::select(small, S(1) / S(12) + t2 / S(720), S(1) / (ts * ts) - st / (S(2) * ts * omc));
+        const S alpha =
+            detail::select(small, S(1) - t2 / S(12) - t2 * t2 / S(720), ts * st / (S(2) * omc));
+        const S beta = detail::select(small, S(1) / S(12) + t2 / S(720),
+                                      S(1) / (ts * ts) - st / (S(2) * ts * omc));
         const Vector3<S> vl = alpha * p - S(0.5) * cross<S>(w, p) + (beta * w.dot(p)) * w;
         for (int r = 0; r < 3; ++r) out[iv + r] = vl[r];
         for (int r = 0; r < 3; ++r) out[iv + 3 + r] = w[r];
@@ -188,8 +198,8 @@ VectorX<S> difference(const Model& model, const Eigen::MatrixBase<DQ0>& q0, cons
 // rotations uniform on SO(3), unbounded revolute angles uniform on the circle.
 Eigen::VectorXd random_configuration(const Model& model, std::mt19937& rng);
 // Same, with explicit bounds (size nq; the quaternion / cos-sin entries are ignored).
-Eigen::VectorXd random_configuration(const Model& model, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
-                                     std::mt19937& rng);
+Eigen::VectorXd random_configuration(const Model& model, const Eigen::VectorXd& lower,
+                                     const Eigen::VectorXd& upper, std::mt19937& rng);
 // Quaternions and (cos, sin) pairs scaled to unit norm.
 Eigen::VectorXd normalize(const Model& model, const Eigen::VectorXd& q);
 

@@ -35,14 +35,14 @@ struct Data {
   std::vector<Motion<S>> a;  // spatial acceleration of joint i, local frame (no gravity)
 
   // ---- dynamics ----
-  std::vector<Motion<S>> a_gf;  // RNEA: acceleration including -gravity, local
-  std::vector<Force<S>> f;      // RNEA: joint wrenches, local
+  std::vector<Motion<S>> a_gf;   // RNEA: acceleration including -gravity, local
+  std::vector<Force<S>> f;       // RNEA: joint wrenches, local
   std::vector<Inertia<S>> Ycrb;  // CRBA: composite inertias, local
-  VectorX<S> tau;               // rnea
-  VectorX<S> nle;               // nonlinear_effects
-  VectorX<S> g;                 // generalized_gravity
-  MatrixX<S> M;                 // crba (full symmetric)
-  Matrix6X<S> J;                // compute_joint_jacobians (WORLD, 6 x nv)
+  VectorX<S> tau;                // rnea
+  VectorX<S> nle;                // nonlinear_effects
+  VectorX<S> g;                  // generalized_gravity
+  MatrixX<S> M;                  // crba (full symmetric)
+  Matrix6X<S> J;                 // compute_joint_jacobians (WORLD, 6 x nv)
 
   // ---- centre of mass and energy ----
   Vector3<S> com = Vector3<S>::Zero();
@@ -65,7 +65,8 @@ Data<Scalar>::Data(const Model& model) {
     axis[i] = jt.axis.template cast<S>();
   }
   frame_placement.resize(nf);
-  for (std::size_t k = 0; k < nf; ++k) frame_placement[k] = model.frame(k).placement.template cast<S>();
+  for (std::size_t k = 0; k < nf; ++k)
+    frame_placement[k] = model.frame(k).placement.template cast<S>();
   gravity = model.gravity().template cast<S>();
   minus_gravity = stack<S>(-gravity, Vector3<S>::Zero());
 

@@ -80,13 +80,15 @@ struct Joint {
   AxisKind axis_kind = AxisKind::Unaligned;
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  // unit; unused for FreeFlyer
   JointIndex parent = 0;
-  SE3<double> placement;                 // joint frame (q = neutral) in the parent joint frame
-  Inertia<double> inertia;               // attached bodies, in the joint frame
+  SE3<double> placement;    // joint frame (q = neutral) in the parent joint frame
+  Inertia<double> inertia;  // attached bodies, in the joint frame
   int idx_q = 0, idx_v = 0, nq = 0, nv = 0;
   // placement.R is exactly the identity (set by add_joint). For a prismatic
   // joint liMi is then a pure translation and the algorithms skip the rotations.
   bool placement_rotation_identity = false;
-  bool pure_translation() const { return type == JointType::Prismatic && placement_rotation_identity; }
+  bool pure_translation() const {
+    return type == JointType::Prismatic && placement_rotation_identity;
+  }
 };
 
 struct Frame {

@@ -38,7 +38,8 @@ using Matrix6X = Eigen::Matrix<S, 6, Eigen::Dynamic>;
 // a x b, written out (no reliance on Eigen's vectorised cross for exotic scalars).
 template <typename S>
 inline Vector3<S> cross(const Vector3<S>& a, const Vector3<S>& b) {
-  return Vector3<S>(a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]);
+  return Vector3<S>(a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
+                    a[0] * b[1] - a[1] * b[0]);
 }
 
 template <typename S>

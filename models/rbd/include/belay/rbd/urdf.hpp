@@ -21,9 +21,9 @@
 // Axes are normalised.
 //
 // Frames (in this order, as Pinocchio): "universe"; for the root: "root_joint"
-// (JOINT; free-flyer only) and the root link (BODY); then, depth-first, for each joint a JOINT (movable) or FIXED_JOINT
-// (fixed) frame named after the joint followed by a BODY frame named after its
-// child link. Every link and every joint therefore has a frame.
+// (JOINT; free-flyer only) and the root link (BODY); then, depth-first, for each joint a JOINT
+// (movable) or FIXED_JOINT (fixed) frame named after the joint followed by a BODY frame named after
+// its child link. Every link and every joint therefore has a frame.
 //
 // Limits: revolute / prismatic position, effort and velocity limits from
 // <limit>; continuous joints get [-1.01, 1.01] on cos and sin (as Pinocchio);

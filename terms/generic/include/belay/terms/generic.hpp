@@ -49,8 +49,8 @@ struct NamedValues {
   std::vector<double> values;
 };
 
-// bounds: lower <= v <= upper on named variables (states, controls, parameters, dt) at the term's nodes, as
-// Box bounds of the decision variables. Box::variable may be a vector base ("q"); the
+// bounds: lower <= v <= upper on named variables (states, controls, parameters, dt) at the term's
+// nodes, as Box bounds of the decision variables. Box::variable may be a vector base ("q"); the
 // transcription expands it with VariableSet::indices().
 class Bounds : public TermBase {
  public:
@@ -124,7 +124,8 @@ class Tracking : public Quadratic {
 };
 class Regularization : public Quadratic {
  public:
-  explicit Regularization(const config::Options& options) : Quadratic(Kind::regularization, options) {}
+  explicit Regularization(const config::Options& options)
+      : Quadratic(Kind::regularization, options) {}
   static config::Schema schema() { return Quadratic::schema(Kind::regularization); }
 };
 
@@ -160,7 +161,7 @@ class Expression : public TermBase {
   bool is_cost_ = true, running_ = false;
   double weight_ = 1.0;
   double lower_ = 0, upper_ = 0;
-  sym::Expr g_;                        // over placeholders_
+  sym::Expr g_;                          // over placeholders_
   std::vector<sym::Expr> placeholders_;  // one symbol per name
   std::vector<std::string> names_;
 };

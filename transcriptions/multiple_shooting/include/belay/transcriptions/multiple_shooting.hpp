@@ -51,25 +51,27 @@ namespace belay::transcriptions {
 
 // Where each variable is in the decision vector of a multiple-shooting NLP.
 struct MultipleShootingLayout {
-  int intervals = 0;   // N
-  int nx = 0;          // states per node
-  int nu = 0;          // entries of u_k: the model's controls, plus dt if dt_control
-  int nu_model = 0;    // the model's controls
-  int np = 0;          // problem parameters
+  int intervals = 0;        // N
+  int nx = 0;               // states per node
+  int nu = 0;               // entries of u_k: the model's controls, plus dt if dt_control
+  int nu_model = 0;         // the model's controls
+  int np = 0;               // problem parameters
   bool dt_control = false;  // TimeMode::per_interval
 
-  int x(int k) const { return k * (nx + nu); }        // first index of x_k, k = 0..N
-  int u(int k) const { return k * (nx + nu) + nx; }   // first index of u_k, k = 0..N-1
-  int dt(int k) const { return u(k) + nu_model; }     // dt of interval k (dt_control only)
+  int x(int k) const { return k * (nx + nu); }          // first index of x_k, k = 0..N
+  int u(int k) const { return k * (nx + nu) + nx; }     // first index of u_k, k = 0..N-1
+  int dt(int k) const { return u(k) + nu_model; }       // dt of interval k (dt_control only)
   int p() const { return intervals * (nx + nu) + nx; }  // first index of the parameters
   int n_var() const { return p() + np; }
 };
 
 class MultipleShootingDiscretization final : public ocp::Discretization {
  public:
-  MultipleShootingDiscretization(std::unique_ptr<nlp::StagedProblem> nlp, MultipleShootingLayout layout,
-                                 ocp::Horizon horizon, int T_index, std::vector<std::string> state_names,
-                                 std::vector<std::string> control_names, std::vector<std::string> parameter_names);
+  MultipleShootingDiscretization(std::unique_ptr<nlp::StagedProblem> nlp,
+                                 MultipleShootingLayout layout, ocp::Horizon horizon, int T_index,
+                                 std::vector<std::string> state_names,
+                                 std::vector<std::string> control_names,
+                                 std::vector<std::string> parameter_names);
 
   nlp::StagedProblem& nlp() override { return *nlp_; }
   const nlp::StagedProblem& nlp() const { return *nlp_; }
@@ -89,8 +91,9 @@ class MultipleShooting : public ocp::Transcription {
  public:
   std::string name() const override { return "multiple_shooting"; }
   // The integrator is required. Throws std::invalid_argument (see above).
-  std::unique_ptr<ocp::Discretization> transcribe(const ocp::Problem& problem,
-                                                  std::shared_ptr<const ocp::Integrator> integrator) const override;
+  std::unique_ptr<ocp::Discretization> transcribe(
+      const ocp::Problem& problem,
+      std::shared_ptr<const ocp::Integrator> integrator) const override;
 };
 
 }  // namespace belay::transcriptions
