@@ -28,7 +28,9 @@ endif()
 # Warnings for belay's own targets (not imposed on consumers).
 add_library(belay_warnings INTERFACE)
 target_compile_options(belay_warnings INTERFACE -Wall -Wextra -Wpedantic
-  $<$<BOOL:${BELAY_WARNINGS_AS_ERRORS}>:-Werror>)
+  $<$<BOOL:${BELAY_WARNINGS_AS_ERRORS}>:-Werror>
+  # GCC 12 at -O3 reports -Wrestrict inside std::string's own code (GCC bug 105329).
+  $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-restrict>)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
