@@ -1,2 +1,3 @@
 # transcriptions/: turning an ocp::Problem into an nlp::StagedProblem (ocp::Transcription).
 add_subdirectory(multiple_shooting)
+add_subdirectory(direct_collocation)

@@ -13,7 +13,10 @@ using Command = std::function<int()>;
 
 Command add_solve(CLI::App& app);
 Command add_check(CLI::App& app);
+Command add_replay(CLI::App& app);
 Command add_plugins(CLI::App& app);
+Command add_plot(CLI::App& app);
+Command add_model(CLI::App& app);
 
 // Runs f, turning bad-input exceptions into a message on stderr and exit code 2.
 int guarded(const std::function<int()>& f);

@@ -12,7 +12,10 @@ int main(int argc, char** argv) {
   app.require_subcommand(0, 1);
   auto solve = belay::app::add_solve(app);
   auto check = belay::app::add_check(app);
+  auto replay = belay::app::add_replay(app);
   auto plugins = belay::app::add_plugins(app);
+  auto plot = belay::app::add_plot(app);
+  auto model = belay::app::add_model(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -21,7 +24,10 @@ int main(int argc, char** argv) {
   }
   if (app.got_subcommand("solve")) return belay::app::guarded(solve);
   if (app.got_subcommand("check")) return belay::app::guarded(check);
+  if (app.got_subcommand("replay")) return belay::app::guarded(replay);
   if (app.got_subcommand("plugins")) return belay::app::guarded(plugins);
+  if (app.got_subcommand("plot")) return belay::app::guarded(plot);
+  if (app.got_subcommand("model")) return belay::app::guarded(model);
   std::cout << app.help();
   return 0;
 }

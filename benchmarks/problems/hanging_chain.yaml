@@ -4,7 +4,8 @@ model: {plugin: hanging_chain, options: {n: 5, m: 0.1, D: 20.0, L: 0.2, g: 9.81}
 horizon: {intervals: 100, time: fixed, T: 4.0}
 controls:
   u: {lower: -1, upper: 1}
-guess:
+guess:                          # not the card's: see gen_hanging_chain.py
+  states: {from: [0.075288060217, 0.025, -0.317219417421, 0.177957709119, 0.043301270189, -0.576772973064, 0.36, 0.05, -0.730176711433, 0.542042290881, 0.043301270189, -0.576772973064, 0.644711939783, 0.025, -0.317219417421, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0.72, 0, 0]}
   controls: {value: [0, 0, 0]}
 terms:
   - plugin: initial_state

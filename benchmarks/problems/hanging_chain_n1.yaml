@@ -1,6 +1,9 @@
 # B4 with n = 1 (nx = 9); written by gen_hanging_chain.py.
 base: hanging_chain.yaml
 model: {options: {n: 1}}
+guess:                          # not the card's: see gen_hanging_chain.py
+  states: {from: [0.12, 0.05, -0.194811353733, 0, 0, 0, 0.24, 0, 0]}
+  controls: {value: [0, 0, 0]}
 terms:
   - plugin: initial_state
     options: {values: [0.2, 0, 0, 0, 0, 0, 0.4, 0, 0]}

@@ -1,6 +1,9 @@
 # B4 with n = 2 (nx = 15); written by gen_hanging_chain.py.
 base: hanging_chain.yaml
 model: {options: {n: 2}}
+guess:                          # not the card's: see gen_hanging_chain.py
+  states: {from: [0.072597431644, 0.043301270189, -0.240518145253, 0.287402568356, 0.043301270189, -0.240518145253, 0, 0, 0, 0, 0, 0, 0.36, 0, 0]}
+  controls: {value: [0, 0, 0]}
 terms:
   - plugin: initial_state
     options: {values: [0.2, 0, 0, 0.4, 0, 0, 0, 0, 0, 0, 0, 0, 0.6, 0, 0]}

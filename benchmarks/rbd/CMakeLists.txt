@@ -1,5 +1,5 @@
 add_executable(bench_rbd bench_rbd.cpp)
-target_link_libraries(bench_rbd PRIVATE belay::rbd belay_warnings)
+target_link_libraries(bench_rbd PRIVATE belay::rbd belay::sym belay_warnings)
 target_compile_definitions(bench_rbd PRIVATE
   BELAY_ROPE_BIPED_URDF="${CMAKE_CURRENT_SOURCE_DIR}/../../models/rope_biped/urdf/rope_biped.urdf")
 

@@ -23,3 +23,97 @@ belay_cli_test(unknown-variable 2 ARGS check bad_unknown_variable.yaml
   MATCH "bad_unknown_variable.yaml:7" "terms\\[0\\].options" "speed")
 belay_cli_test(override 2 ARGS check good.yaml --set horizon.intervals=0 MATCH "--set horizon.intervals=0" "horizon.intervals")
 belay_cli_test(missing-file 2 ARGS check no_such_file.yaml MATCH "no_such_file.yaml")
+
+# belay plot: bad input exits 2 naming the file, a failing plotter exits 1 (no Python needed);
+# then plot_test.py draws real and synthetic results (skipped if matplotlib is missing).
+belay_cli_test(plot-missing-file 2 ARGS plot no_such_result.json MATCH "no_such_result.json: cannot open")
+belay_cli_test(plot-not-json 2 ARGS plot plot_not_json.json MATCH "plot_not_json.json: not JSON")
+belay_cli_test(plot-no-format 2 ARGS plot plot_no_format.json MATCH "plot_no_format.json: not a belay result")
+belay_cli_test(plot-bad-format 2 ARGS plot plot_minimal.json --format jpg MATCH "--format" "jpg")
+belay_cli_test(plot-python-fails 1 ARGS plot plot_minimal.json -o ${CMAKE_CURRENT_BINARY_DIR}/plot/fails
+  MATCH "the plotter failed")
+set_property(TEST cli:plot-python-fails APPEND PROPERTY ENVIRONMENT "BELAY_PYTHON=/bin/false")
+belay_cli_test(plot-no-script 1 ARGS plot plot_minimal.json -o ${CMAKE_CURRENT_BINARY_DIR}/plot/fails
+  MATCH "belay_plot.py was not found" "no_such_plot.py")
+set_property(TEST cli:plot-no-script APPEND PROPERTY ENVIRONMENT "BELAY_PLOT_SCRIPT=/no/such_dir/no_such_plot.py")
+if(EXISTS /usr/bin/python3)
+  foreach(case solve rope gap)
+    add_test(NAME cli:plot-${case}
+      COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.py --belay $<TARGET_FILE:belay>
+              --script ${PROJECT_SOURCE_DIR}/apps/belay/plot/belay_plot.py
+              --data ${CMAKE_CURRENT_SOURCE_DIR}/data --work ${CMAKE_CURRENT_BINARY_DIR}/plot ${case})
+    set_tests_properties(cli:plot-${case} PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77
+      ENVIRONMENT "BELAY_PLUGIN_PATH=${BELAY_PLUGIN_BUILD_DIR}")
+  endforeach()
+endif()
+
+# belay model: values parsed from --json (C++), then one test per kind of bad input.
+find_package(nlohmann_json 3 REQUIRED)
+belay_add_test(test_model_cli SOURCES test_model_cli.cpp LIBS nlohmann_json::nlohmann_json)
+if(TARGET test_model_cli)
+  target_compile_definitions(test_model_cli PRIVATE BELAY_EXE="$<TARGET_FILE:belay>"
+                             BELAY_CLI_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  add_dependencies(test_model_cli belay)
+endif()
+belay_cli_test(model-text 0 ARGS model rope_biped --frames rope_anchor
+  MATCH "nq 17, nv 16" "rope_extension" "frame 'rope_anchor'" "Jacobian LOCAL_WORLD_ALIGNED")
+belay_cli_test(model-unknown-name 2 ARGS model no_such_model
+  MATCH "unknown model 'no_such_model'" "models found: .*rope_biped")
+belay_cli_test(model-no-name 2 ARGS model MATCH "give a model NAME or --urdf")
+belay_cli_test(model-missing-file 2 ARGS model --urdf no_such.urdf MATCH "no_such.urdf: cannot open")
+belay_cli_test(model-urdf-syntax 2 ARGS model --urdf bad_urdf_syntax.urdf
+  MATCH "bad_urdf_syntax.urdf: URDF does not parse")
+belay_cli_test(model-planar 2 ARGS model --urdf bad_urdf_planar.urdf
+  MATCH "bad_urdf_planar.urdf: joint 'slide2d': unsupported joint type 'planar'")
+belay_cli_test(model-floating 2 ARGS model --urdf bad_urdf_floating.urdf
+  MATCH "bad_urdf_floating.urdf: joint 'free_body': unsupported joint type 'floating' inside the tree")
+belay_cli_test(model-two-roots 2 ARGS model --urdf bad_urdf_two_roots.urdf
+  MATCH "bad_urdf_two_roots.urdf" "root" "orphan")
+belay_cli_test(model-cycle 2 ARGS model --urdf bad_urdf_cycle.urdf MATCH "bad_urdf_cycle.urdf" "cycle")
+belay_cli_test(model-two-parents 2 ARGS model --urdf bad_urdf_two_parents.urdf
+  MATCH "bad_urdf_two_parents.urdf: link 'b'" "more than one joint")
+belay_cli_test(model-unknown-frame 2 ARGS model rope_biped --frames left_foot,no_such_frame
+  MATCH "--frames: unknown frame 'no_such_frame'" "known frames: .*rope_anchor")
+belay_cli_test(model-q-size 2 ARGS model rope_biped --q 0,0,0
+  MATCH "--q has 3 values, the model expects nq = 17")
+belay_cli_test(model-v-size 2 ARGS model --urdf pendulum.urdf --fixed-base --v 1,2,3
+  MATCH "--v has 3 values, the model expects nv = 2 \\(hinge, slider\\)")
+belay_cli_test(model-a-size 2 ARGS model --urdf pendulum.urdf --fixed-base --a 1
+  MATCH "--a has 1 values, the model expects nv = 2")
+belay_cli_test(model-not-a-number 2 ARGS model --urdf pendulum.urdf --fixed-base --v 0.5,abc
+  MATCH "--v: entry 1 \\('abc'\\) is not a number")
+belay_cli_test(model-non-finite 2 ARGS model --urdf pendulum.urdf --fixed-base --q 0.5,inf
+  MATCH "--q: entry 1 \\('inf'\\) is not a finite number")
+belay_cli_test(model-overflow 2 ARGS model --urdf pendulum.urdf --fixed-base --a 1e999,0
+  MATCH "--a: entry 0 \\('1e999'\\) is not a finite number")
+
+# belay replay (core/run): re-evaluating a saved result; named terms; dt_per_action.
+belay_add_test(test_replay SOURCES test_replay.cpp LIBS belay::run)
+if(TARGET test_replay)
+  add_dependencies(test_replay belay_model_cart_pole belay_term_initial_state
+                   belay_term_final_state belay_term_regularization belay_plugin_multiple_shooting
+                   belay_plugin_rk4 belay_plugin_ipopt)
+  target_compile_definitions(test_replay PRIVATE BELAY_TEST_PLUGIN_DIR="${BELAY_PLUGIN_BUILD_DIR}"
+                             BELAY_CLI_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+endif()
+
+# The rappelling scenarios of examples/rappelling: the paper's NLP sizes (Tables II, III; spec §5).
+set(rappelling ${PROJECT_SOURCE_DIR}/examples/rappelling)
+belay_cli_test(rappelling-jump-size 0 ARGS check ${rappelling}/jump.yaml
+  MATCH "variables +5874" "constraints +6486 \\(5203 equalities, 1283 inequalities\\)")
+belay_cli_test(rappelling-step-size 0 ARGS check ${rappelling}/step.yaml
+  MATCH "variables +4399" "constraints +5044 \\(3936 equalities, 1108 inequalities\\)")
+belay_cli_test(rappelling-gap-size 0 ARGS check ${rappelling}/gap.yaml
+  MATCH "variables +4104" "constraints +4734")
+belay_cli_test(rappelling-climb-size 0 ARGS check ${rappelling}/climb.yaml
+  MATCH "variables +5579" "constraints +6384")
+belay_cli_test(rappelling-jump-code-weights 0 ARGS check ${rappelling}/jump_code_weights.yaml
+  MATCH "variables +5874" "constraints +6486")
+belay_cli_test(rappelling-step-paper-weights 0 ARGS check ${rappelling}/step_paper_weights.yaml
+  MATCH "variables +4399" "constraints +5044")
+belay_cli_test(rappelling-gap-paper-weights 0 ARGS check ${rappelling}/gap_paper_weights.yaml
+  MATCH "variables +4104" "constraints +4734")
+belay_cli_test(rappelling-dt-per-action 0 ARGS check ${rappelling}/jump.yaml
+  --set horizon.dt_per_action=true MATCH "constraints +6576" "dt_per_action +90 rows")
+belay_cli_test(replay-not-a-result 2 ARGS replay plot_no_format.json MATCH "not a belay result")
+belay_cli_test(replay-missing 2 ARGS replay no_such_result.json MATCH "no_such_result.json: cannot open")

@@ -5,3 +5,15 @@ if(TARGET models_classic)
                    belay_model_hanging_chain)
   target_compile_definitions(models_classic PRIVATE BELAY_TEST_PLUGIN_DIR="${BELAY_PLUGIN_BUILD_DIR}")
 endif()
+
+# The rope-biped model and the contact terms (models/rope_biped).
+belay_add_test(models_rope_biped SOURCES test_rope_biped.cpp LIBS belay::rope_biped belay::plugin)
+if(TARGET models_rope_biped)
+  add_dependencies(models_rope_biped belay_model_rope_biped belay_model_floating_base
+                   belay_term_underactuation belay_term_torque_bounds belay_term_rope_pull_only
+                   belay_term_point_fixed belay_term_contact_surface belay_term_no_slip
+                   belay_term_friction_cone belay_term_no_force belay_term_workspace_box)
+  target_compile_definitions(models_rope_biped PRIVATE
+    BELAY_TEST_PLUGIN_DIR="${BELAY_PLUGIN_BUILD_DIR}"
+    BELAY_TEST_URDF="${PROJECT_SOURCE_DIR}/models/rope_biped/urdf/rope_biped.urdf")
+endif()

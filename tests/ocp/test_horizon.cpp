@@ -56,6 +56,9 @@ TEST_CASE("Placement: every kind resolves to the right nodes") {
   CHECK(Placement::range(1, -2).resolve(4, s) == std::vector<int>{1, 2, 3});
   CHECK(Placement::of_action("R").resolve(4, s) == std::vector<int>{2, 3, 4});
   CHECK(Placement::of_action("R", false).resolve(4, s) == std::vector<int>{2, 3});
+  CHECK(Placement::of_action("R,L").resolve(4, s) == std::vector<int>{0, 1, 2, 3, 4});
+  CHECK(Placement::of_action("L,R", false).resolve(4, s) == std::vector<int>{0, 1, 2, 3});
+  REQUIRE_THROWS_WITH(Placement::of_action("L,F").resolve(4, s), Contains("'F'"));
   REQUIRE_THROWS_WITH(Placement::range(2, 9).resolve(4, s), Contains("outside the horizon"));
   REQUIRE_THROWS_WITH(Placement::of_action("F").resolve(4, s), Contains("'F'") && Contains("L, R"));
 }

@@ -114,6 +114,7 @@ TEST_CASE("URDF errors name the source, the element and the reason", "[rbd][urdf
     CHECK_THROWS_WITH(build_model_from_urdf_file("/nonexistent/x.urdf"),
                       Contains("/nonexistent/x.urdf") && Contains("cannot open"));
     CHECK_THROWS_AS(build_model_from_urdf_file("/nonexistent/x.urdf"), ModelError);
+    CHECK_THROWS_WITH(build_model_from_urdf_file("/"), Contains("/") && Contains("is a directory"));
   }
 }
 

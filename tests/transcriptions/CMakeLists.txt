@@ -16,3 +16,19 @@ if(TARGET belay::ipopt)
     SOURCES test_solve_benchmarks.cpp
     LIBS belay::integrators belay::multiple_shooting belay::ipopt)
 endif()
+
+# Direct collocation (Hermite-Simpson, Radau), its plugin, and B1/B3 from their configs with Ipopt.
+belay_add_test(test_collocation SOURCES test_collocation.cpp
+  LIBS belay::direct_collocation belay::run belay::plugin)
+if(TARGET test_collocation)
+  add_dependencies(test_collocation belay_plugin_direct_collocation belay_plugin_multiple_shooting
+                   belay_plugin_rk4 belay_model_cart_pole belay_model_brachistochrone
+                   belay_term_initial_state belay_term_final_state belay_term_regularization
+                   belay_term_min_time)
+  target_compile_definitions(test_collocation PRIVATE
+    BELAY_TEST_PLUGIN_DIR="${BELAY_PLUGIN_BUILD_DIR}" BELAY_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  if(TARGET belay_plugin_ipopt)
+    add_dependencies(test_collocation belay_plugin_ipopt)
+    target_compile_definitions(test_collocation PRIVATE BELAY_TEST_HAVE_IPOPT)
+  endif()
+endif()

@@ -28,7 +28,8 @@ std::optional<long long> parse_int(const std::string& t) {
 }
 
 const char* placement_forms =
-    "all, initial, final, intervals, action:NAME, action:NAME:no_final, a node index, or a list "
+    "all, initial, final, intervals, action:NAME (or action:A,B for several), "
+    "action:NAME:no_final, a node index, or a list "
     "[first, last] of node indices (negatives count from the end, -1 = the final node)";
 
 config::ConfigError placement_error(const config::Node& node, std::string_view key,
@@ -73,8 +74,9 @@ Placement placement_from(const config::Node& node, std::string_view key) {
         include_final = false;
         rest.resize(rest.size() - suffix.size());
       }
-      if (rest.empty() || rest.find(':') != std::string::npos)
-        throw placement_error(node, key, "'" + t + "' is not a valid action placement");
+      bool valid = !rest.empty() && rest.find(':') == std::string::npos && rest.front() != ',' &&
+                   rest.back() != ',' && rest.find(",,") == std::string::npos;
+      if (!valid) throw placement_error(node, key, "'" + t + "' is not a valid action placement");
       return Placement::of_action(rest, include_final);
     }
     throw placement_error(node, key, "unknown placement '" + t + "'");

@@ -1,5 +1,6 @@
 #include "belay/ocp/term.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "belay/ocp/model.hpp"
@@ -31,15 +32,27 @@ std::vector<int> Placement::resolve(int n, const Schedule& schedule) const {
       break;
     }
     case Where::action: {
-      bool known = false;
-      for (const auto& a : schedule.actions()) known |= a == action;
-      if (!known) {
-        std::string names;
-        for (const auto& a : schedule.actions()) names += (names.empty() ? "" : ", ") + a;
-        throw std::invalid_argument("unknown action '" + action + "'; the schedule has: " +
-                                    (names.empty() ? std::string("(no actions)") : names));
+      // "L,D": the union of the nodes of several actions (a foot is in stance in both).
+      std::vector<std::string> wanted;
+      for (std::size_t b = 0;;) {
+        const std::size_t e = action.find(',', b);
+        wanted.push_back(action.substr(b, e == std::string::npos ? std::string::npos : e - b));
+        if (e == std::string::npos) break;
+        b = e + 1;
       }
-      nodes = schedule.nodes_of(action, include_final, n);
+      for (const auto& w : wanted) {
+        bool known = false;
+        for (const auto& a : schedule.actions()) known |= a == w;
+        if (!known) {
+          std::string names;
+          for (const auto& a : schedule.actions()) names += (names.empty() ? "" : ", ") + a;
+          throw std::invalid_argument("unknown action '" + w + "'; the schedule has: " +
+                                      (names.empty() ? std::string("(no actions)") : names));
+        }
+        for (int k : schedule.nodes_of(w, include_final, n)) nodes.push_back(k);
+      }
+      std::sort(nodes.begin(), nodes.end());
+      nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
       break;
     }
   }

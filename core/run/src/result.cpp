@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "belay/config/json.hpp"
+#include "belay/sym/function.hpp"
 
 namespace belay::run {
 
@@ -37,6 +38,39 @@ void write_csv(const std::filesystem::path& file, const std::vector<double>& tim
   }
   if (!os) throw std::runtime_error("error while writing " + file.string());
 }
+// The model's quantities at every node (null where one needs the controls: the final node), so
+// that plots and checks need no model. A quantity that cannot be evaluated is left out.
+json quantities_json(const ocp::Model& model, const ocp::Trajectories& t) {
+  json q = json::object();
+  const int nx = model.states().size(), nu = model.controls().size();
+  const sym::VectorX xs = sym::symbols("x", nx), us = sym::symbols("u", nu);
+  const Eigen::Index nodes = t.x.cols();
+  for (const auto& name : model.quantities()) {
+    sym::VectorX value;
+    try {
+      value = model.quantity(name, xs, us);
+    } catch (const std::exception&) {
+      continue;
+    }
+    const sym::Function f("q", {{"x", xs}, {"u", us}}, {{"value", value}});
+    const bool needs_u = nu > 0 && f.jac_sparsity(0, 1).nnz() > 0;
+    json rows = json::array();
+    std::vector<double> x(static_cast<std::size_t>(nx)), u(static_cast<std::size_t>(nu), 0.0);
+    for (Eigen::Index k = 0; k < nodes; ++k) {
+      const bool has_u = k < t.u.cols();
+      if (needs_u && !has_u) {
+        rows.push_back(nullptr);
+        continue;
+      }
+      for (int i = 0; i < nx; ++i) x[static_cast<std::size_t>(i)] = t.x(i, k);
+      for (int i = 0; i < nu; ++i) u[static_cast<std::size_t>(i)] = has_u ? t.u(i, k) : 0.0;
+      rows.push_back(vec(f({x, u})[0]));
+    }
+    q[name] = rows;
+  }
+  return q;
+}
+
 }  // namespace
 
 json nlp_summary(nlp::StagedProblem& nlp) {
@@ -106,6 +140,15 @@ json result_json(const Setup& setup, ocp::Discretization& disc, const nlp::Resul
     params[t.parameter_names[i]] = finite_or_null(t.p[static_cast<Eigen::Index>(i)]);
   j["states"] = states;
   j["controls"] = controls;
+  j["quantities"] = quantities_json(setup.problem->model(), t);
+  if (!setup.problem->schedule().empty()) {
+    json spans = json::array();
+    for (const auto& sp : setup.problem->schedule().spans())
+      spans.push_back({{"action", sp.action},
+                       {"first_interval", sp.first_interval},
+                       {"intervals", sp.n_intervals}});
+    j["schedule"] = spans;
+  }
   j["parameters"] = params;
   j["multipliers"] = {{"constraints", vec(result.solution.lam_g)},
                       {"bounds", vec(result.solution.lam_x)}};

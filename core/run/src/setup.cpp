@@ -41,6 +41,9 @@ Schema problem_schema() {
       Option::real("T").min(0).doc("fixed: the horizon [s]; free: its guess"),
       Option::interval("T_bounds").doc("free: bounds of T, T > 0"),
       Option::interval("dt_bounds").doc("per_interval: bounds of every dt, dt > 0"),
+      Option::boolean("dt_per_action")
+          .default_value(false)
+          .doc("per_interval: one dt per schedule span (its intervals share it)"),
       Option::real("dt_guess")
           .doc("per_interval: initial guess of every dt (default: the lower bound)")};
   Schema span{
@@ -62,7 +65,9 @@ Schema problem_schema() {
                 Option::any("states").doc("Per state: {lower, upper, guess}"),
                 Option::any("controls").doc("Per control: {lower, upper, guess}"),
                 Option::map("guess", guess),
-                Option::list("terms", plugin_schema()).doc("Costs and constraints"),
+                Option::any("terms").doc(
+                    "Costs and constraints: a list, or a map {name: term} (overlays and --set "
+                    "then reach a term by name; a null term is left out)"),
                 Option::map("transcription", plugin_schema()).required(),
                 Option::map("integrator", plugin_schema(false)),
                 Option::map("solver", plugin_schema(false)),
@@ -96,6 +101,29 @@ void apply_variables(const config::Node* node, const std::string& key, ocp::Vari
                                    std::to_string(c.upper) + " for '" + c.name + "'");
     }
   }
+}
+
+// The terms section: a list (keys terms[i]) or a map of named terms (keys terms.NAME; null
+// entries are left out, so that an overlay can remove a term of its base).
+std::vector<std::pair<std::string, Options>> term_sections(const config::Node* node) {
+  std::vector<std::pair<std::string, Options>> r;
+  if (!node || node->is_null()) return r;
+  if (node->is_sequence()) {
+    for (std::size_t i = 0; i < node->items().size(); ++i) {
+      const std::string key = config::index_key("terms", i);
+      r.emplace_back(key, config::validate(node->items()[i], plugin_schema(), key));
+    }
+  } else if (node->is_map()) {
+    for (const auto& e : node->entries()) {
+      if (e.value.is_null()) continue;
+      const std::string key = config::join_key("terms", e.key);
+      r.emplace_back(key, config::validate(e.value, plugin_schema(), key));
+    }
+  } else {
+    throw ConfigError(node->location(), "terms",
+                      "expected a list of terms or a map {name: term}, got " + node->describe());
+  }
+  return r;
 }
 
 template <class T>
@@ -160,6 +188,7 @@ Setup build_setup(config::Node document, plugin::Registry& registry) {
     hz.dt_min = b.lower;
     hz.dt_max = b.upper;
     hz.dt_guess = h.get_or<double>("dt_guess", b.lower);
+    hz.dt_per_action = h.get<bool>("dt_per_action");
     if (hz.dt_guess < b.lower || hz.dt_guess > b.upper)
       throw h.error("dt_guess", "outside dt_bounds");
   }
@@ -240,17 +269,14 @@ Setup build_setup(config::Node document, plugin::Registry& registry) {
   }
 
   // Terms.
-  if (top.has("terms")) {
-    auto terms = top.get<std::vector<Options>>("terms");
-    for (std::size_t i = 0; i < terms.size(); ++i) {
-      auto term = create<ocp::Term>(registry, terms[i], config::index_key("terms", i), s.plugins);
-      try {
-        (void)term->placement().resolve(hz.intervals, p.schedule());
-      } catch (const std::invalid_argument& e) {
-        throw terms[i].error("options", e.what());
-      }
-      p.add_term(term);
+  for (const auto& [key, section] : term_sections(document.find("terms"))) {
+    auto term = create<ocp::Term>(registry, section, key, s.plugins);
+    try {
+      (void)term->placement().resolve(hz.intervals, p.schedule());
+    } catch (const std::invalid_argument& e) {
+      throw section.error("options", e.what());
     }
+    p.add_term(term);
   }
 
   // Transcription, integrator, solver.

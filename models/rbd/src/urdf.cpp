@@ -1,6 +1,7 @@
 #include "belay/rbd/urdf.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <mutex>
@@ -312,6 +313,11 @@ Model build_model_from_urdf_string(const std::string& xml, const UrdfOptions& op
 }
 
 Model build_model_from_urdf_file(const std::string& path, const UrdfOptions& options) {
+  // An ifstream opens a directory and then reads nothing: say what is wrong instead of
+  // letting urdfdom report an empty document.
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw ModelError(path + ": is a directory, not a URDF file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ModelError(path + ": cannot open URDF file");
   std::ostringstream ss;

@@ -73,6 +73,7 @@ class Builder {
   std::unique_ptr<MultipleShootingDiscretization> build() {
     variables();
     continuity();
+    if (horizon_.dt_per_action) dt_per_action();
     for (const auto& term : problem_.terms()) add_term(*term);
     apply_boxes();
     clip_guess();
@@ -143,6 +144,19 @@ class Builder {
     x0_.resize(L_.n_var());
     nlp_->bounds(lb_, ub_, {}, {});
     nlp_->initial_guess(x0_);
+  }
+
+  // dt_{k+1} - dt_k = 0 for consecutive intervals of one schedule span.
+  void dt_per_action() {
+    if (!L_.dt_control) fail("dt_per_action needs a per_interval horizon");
+    if (problem_.schedule().empty()) fail("dt_per_action needs a schedule");
+    const VectorX z = sym::symbols("dt", 2);
+    VectorX g(1);
+    g[0] = z[1] - z[0];
+    const int block = nlp_->add_block("dt_per_action", z, VectorX(0), nullptr, g);
+    for (const auto& span : problem_.schedule().spans())
+      for (int k = span.first_interval; k + 1 < span.first_interval + span.n_intervals; ++k)
+        nlp_->add_instance(block, {L_.dt(k), L_.dt(k + 1)}, {}, {0.0}, {0.0});
   }
 
   void continuity() {

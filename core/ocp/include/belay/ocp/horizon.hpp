@@ -7,6 +7,9 @@
 //   free          T a bounded decision variable (parameter "T"), dt_k = T/N;
 //   per_interval  dt_k a bounded control of every interval (appended to u as "dt"),
 //                 so each action's duration, the sum of its dt's, is optimised.
+//                 With dt_per_action the intervals of one schedule span share one length
+//                 (rows dt_{k+1} = dt_k inside each span): the action's duration keeps its
+//                 freedom, the N_a - 1 directions that only redistribute it are removed.
 #pragma once
 
 #include <string>
@@ -22,6 +25,7 @@ struct Horizon {
   double T = 1.0;                                     // fixed: the horizon; free: the guess
   double T_min = 0.0, T_max = 0.0;                    // free
   double dt_min = 0.0, dt_max = 0.0, dt_guess = 0.0;  // per_interval
+  bool dt_per_action = false;                         // per_interval, with a schedule
 
   int nodes() const { return intervals + 1; }
   // Throws std::invalid_argument on N < 1, T <= 0, T_min > T_max, dt bounds not positive, ...

@@ -2,6 +2,7 @@
 //
 //   placement  the "at" option of every term:  at: all | initial | final | intervals
 //              | action:NAME | action:NAME:no_final | K (one node) | [first, last]
+//              (action:A,B — the nodes of any of several actions, e.g. both stances of a foot)
 //              (node indices, inclusive; negatives count from the end, -1 = the final node N)
 //   numbers    options that take a number or a list of numbers (a number is broadcast)
 //   variables  names of states, controls, parameters or "dt" — or vector bases ("q" for

@@ -34,7 +34,7 @@ struct Placement {
   Where where = Where::all;
   int first = 0;       // range: inclusive; negative counts from the end (-1 = the final node N)
   int last = -1;       // range: inclusive
-  std::string action;  // action: the schedule's action name
+  std::string action;  // action: the schedule's action name, or several: "L,D"
   bool include_final = true;  // action: also its final node N when it ends the horizon
 
   static Placement make(Where w) {

@@ -32,7 +32,7 @@
 //
 // Errors are ModelError with the source (file name or "<string>"), the element
 // and the reason: a document that does not parse (urdfdom's own message is
-// included), a file that cannot be read, an unsupported joint type, more than
+// included), a file that cannot be read (or is a directory), an unsupported joint type, more than
 // one root, a link with more than one parent, a cycle / link not connected to
 // the root, non-finite or invalid numbers (negative mass, zero axis).
 #pragma once

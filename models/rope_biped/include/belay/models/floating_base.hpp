@@ -1,0 +1,133 @@
+// belay::models::FloatingBase — a floating-base robot from a URDF whose full inverse dynamics
+// enter the OCP as constraints (the formulation of the rope-assisted rappelling paper, spec §1-§2),
+// usable for any URDF with a free-flyer root and point contacts. The "rope_biped" model plugin is
+// this class with the bundled rope-biped URDF and its three contacts; "floating_base" is the same
+// for a URDF given in the config.
+//
+// Variables (names are vector bases, see ocp::VariableSet):
+//   states    q[0..nq-1], v[0..nv-1]  (Pinocchio layout: q = [base position, quaternion x y z w,
+//             joints], v = [base linear and angular velocity in the LOCAL base frame, joints])
+//   controls  a[0..nv-1] (the derivative of v), then F_<contact>[0..2] for each contact: a 3-D
+//             force in world axes applied at the contact frame's origin, no moment.
+//   The per-interval dt is the horizon's (appended by the problem).
+//
+// Dynamics: a double integrator (v' = a) with the configuration rate of spec §1:
+//   p' = R(rho) v_lin,  rho' = rho (x) (omega/2, 0),  joints' = v_joints
+// where R is built from the raw quaternion (no renormalisation, as the paper's code). The forces
+// do not enter the ODE; they act through the inverse-dynamics residual (spec §2.5)
+//   tau(q, v, a, F) = RNEA(q, v, a) - sum_c J_c(q)^T F_c
+// with J_c the linear rows of the LOCAL_WORLD_ALIGNED Jacobian of contact c's frame, which the
+// terms of contact_terms.hpp constrain (under-actuation, torque bounds, contacts).
+//
+// Option normalize_quaternion evaluates kinematics and dynamics at rho/|rho| (the ODE still
+// integrates the raw 4 numbers): an improvement over the paper formulation, off by default.
+//
+// Quantities (ocp::Model::quantity, for terms, expressions and results): "tau" (nv; needs
+// controls), "com" (3), and for each named point P (contacts and extra points): "P_position" and
+// "P_velocity" (3, world axes, at the frame's origin).
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "belay/config/options.hpp"
+#include "belay/config/schema.hpp"
+#include "belay/ocp/model.hpp"
+#include "belay/rbd/model.hpp"
+#include "belay/sym/expr.hpp"
+
+namespace belay::models {
+
+using Vector3X = Eigen::Matrix<sym::Expr, 3, 1>;
+
+// A named frame of the robot (a contact or a point of interest).
+struct NamedPoint {
+  std::string name;   // "left_foot"
+  std::string frame;  // URDF frame (link or joint) name
+};
+
+class FloatingBase : public ocp::Model {
+ public:
+  struct Settings {
+    std::string name = "floating_base";
+    std::string urdf_file;  // a path, or
+    std::string urdf_xml;   // the document itself (urdf_file then only names it in messages)
+    std::vector<NamedPoint> contacts;  // each adds a force control F_<name>
+    std::vector<NamedPoint> points;    // extra points with _position/_velocity quantities
+    bool normalize_quaternion = false;
+  };
+  // Throws rbd::ModelError for a bad URDF, std::invalid_argument for an unknown frame, a duplicate
+  // name or a URDF without a free-flyer root.
+  explicit FloatingBase(Settings settings);
+
+  // The options of the "floating_base" plugin (urdf, contacts, points, normalize_quaternion).
+  static config::Schema schema();
+  // From validated options; errors located at the option. `defaults` supplies what the options
+  // leave out (the rope_biped plugin's bundled URDF and contacts).
+  FloatingBase(const config::Options& options, const Settings& defaults);
+  explicit FloatingBase(const config::Options& options) : FloatingBase(options, Settings{}) {}
+
+  // ---- ocp::Model ----
+  std::string name() const override { return settings_.name; }
+  ocp::VariableSet states() const override;
+  ocp::VariableSet controls() const override;
+  sym::VectorX dynamics(const sym::VectorX& x, const sym::VectorX& u) const override;
+  std::vector<std::string> quantities() const override;
+  sym::VectorX quantity(std::string_view name, const sym::VectorX& x,
+                        const sym::VectorX& u) const override;
+
+  // ---- what terms use ----
+  const rbd::Model& rbd() const { return *rbd_; }
+  const Settings& settings() const { return settings_; }
+  int nq() const;
+  int nv() const;
+  int nx() const { return nq() + nv(); }
+  int nu() const { return nv() + 3 * static_cast<int>(settings_.contacts.size()); }
+  // The inverse-dynamics residual tau(q, v, a, F) at a stage (x, u).
+  sym::VectorX tau(const sym::VectorX& x, const sym::VectorX& u) const;
+  // World position / LOCAL_WORLD_ALIGNED linear velocity of a point (contact or extra point, or
+  // any URDF frame name). Throws std::invalid_argument listing the names for an unknown one.
+  Vector3X position(std::string_view point, const sym::VectorX& x) const;
+  Vector3X velocity(std::string_view point, const sym::VectorX& x) const;
+  // The world rotation of a point's frame (columns: its axes in world coordinates).
+  Eigen::Matrix<sym::Expr, 3, 3> rotation(std::string_view point, const sym::VectorX& x) const;
+  // The force of a contact, u[first..first+2]; index of that first component in u.
+  Vector3X force(std::string_view contact, const sym::VectorX& u) const;
+  int force_index(std::string_view contact) const;
+  // The v index of a one-DoF joint; throws listing the joints.
+  int v_index(std::string_view joint) const;
+  // v indices of the passive DoF (the free-flyer's 6, and joints whose URDF effort limit is 0)
+  // and of the actuated ones (all others), increasing.
+  std::vector<int> passive() const;
+  std::vector<int> actuated() const;
+  // Name of the joint of a v index ("root_joint[3]" for the free-flyer's).
+  std::string v_name(int index) const;
+
+ private:
+  std::string frame_of(std::string_view point) const;
+  sym::VectorX kinematic_q(const sym::VectorX& x) const;
+
+  Settings settings_;
+  std::shared_ptr<const rbd::Model> rbd_;
+};
+
+// The rope-biped of the paper (spec §2), the "rope_biped" model plugin: a FloatingBase with
+// rope_biped_settings() unless the options say otherwise.
+class RopeBiped : public FloatingBase {
+ public:
+  RopeBiped();
+  explicit RopeBiped(const config::Options& options);
+  static config::Schema schema() { return FloatingBase::schema(); }
+};
+
+// The rope-biped of the paper (spec §2): the bundled URDF (a copy of the spec's), contacts left
+// (left_foot), right (right_foot) and rope (rope_anchor), points anchor, master_point and base.
+FloatingBase::Settings rope_biped_settings();
+// One-line doc of the model plugins ("rope_biped", "floating_base").
+const char* model_doc(std::string_view plugin);
+// The bundled rope-biped URDF document.
+const std::string& rope_biped_urdf();
+
+}  // namespace belay::models

@@ -1,0 +1,3 @@
+<robot name="bad"><link name="a">
+  <inertial><mass value="1"/>
+</robot>

@@ -1,0 +1,132 @@
+// belay::run replay: a solved result re-evaluated from its result.json holds every constraint; a
+// tampered decision vector is caught in the right family; a vector of the wrong size or a file
+// that is not a result is refused. Also the named-terms form of a config and dt_per_action.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+
+#include <belay/config.hpp>
+
+#include "belay/run/replay.hpp"
+#include "belay/run/result.hpp"
+#include "belay/run/setup.hpp"
+
+using namespace belay;
+using Catch::Matchers::Contains;
+
+namespace {
+
+plugin::Registry& registry() {
+  static plugin::Registry r = [] {
+    plugin::SearchOptions o;
+    o.directories = {BELAY_TEST_PLUGIN_DIR};
+    o.use_environment = false;
+    o.use_default_directories = false;
+    return plugin::Registry(o);
+  }();
+  return r;
+}
+
+nlohmann::json solve_to_json(const std::string& file, const std::filesystem::path& out) {
+  run::Setup s = run::load_setup(file, {}, registry());
+  auto d = s.transcription->transcribe(*s.problem, s.integrator);
+  const nlp::Result r = s.solver->solve(d->nlp());
+  REQUIRE(r.stats.success);
+  run::write_result(out, s, *d, r);
+  std::ifstream is(out / "result.json");
+  return nlohmann::json::parse(is);
+}
+
+}  // namespace
+
+TEST_CASE("replay: a solved result holds, a tampered one does not", "[run][replay]") {
+  const auto out = std::filesystem::temp_directory_path() / "belay_test_replay";
+  const nlohmann::json result = solve_to_json(std::string(BELAY_CLI_DATA_DIR) + "/good.yaml", out);
+  run::Setup s = run::setup_from_result(result, registry());
+  auto d = s.transcription->transcribe(*s.problem, s.integrator);
+  std::vector<double> z = result["decision_vector"].get<std::vector<double>>();
+  const run::ReplayReport ok = run::replay(d->nlp(), z);
+  CHECK(ok.within(1e-7));
+  REQUIRE(ok.families.size() == 3);
+  CHECK(ok.families[0].family == "continuity");
+  CHECK(ok.families[0].rows == 80);
+  CHECK(ok.objective == Approx(result["stats"]["objective"].get<double>()).epsilon(1e-12));
+  // The model's quantities at every node: the cart-pole's energy, at rest at the start.
+  REQUIRE(result["quantities"]["energy"].size() == 21);
+  CHECK(result["quantities"]["energy"][0][0].get<double>() == Approx(-0.3 * 9.81 * 0.5));
+
+  z[4 + 1 + 2] += 0.01;  // x_1[2] (a state of node 1): continuity of intervals 0 and 1 breaks
+  const run::ReplayReport bad = run::replay(d->nlp(), z);
+  CHECK_FALSE(bad.within(1e-6));
+  CHECK(bad.families[0].max_violation > 1e-3);
+  CHECK(bad.families[0].worst_row >= 0);
+  CHECK(bad.families[1].max_violation < 1e-12);  // initial_state untouched
+  const auto j = run::to_json(bad, 1e-6);
+  CHECK(j["ok"] == false);
+  CHECK(j["families"][0]["ok"] == false);
+
+  z[0] = 30;  // q1 = 30 outside its box [-2, 2]
+  const run::ReplayReport box = run::replay(d->nlp(), z);
+  CHECK(box.bound_violation == Approx(28));
+  CHECK(box.worst_bound == "x_0[0]");
+
+  z.pop_back();
+  CHECK_THROWS_WITH(run::replay(d->nlp(), z), Contains("rebuilt NLP has 104 variables"));
+  CHECK_THROWS_WITH(run::setup_from_result(nlohmann::json{{"status", "x"}}, registry()),
+                    Contains("not a belay result"));
+}
+
+TEST_CASE("configs: named terms, a null term, dt_per_action", "[run][config]") {
+  // good_schedule.yaml: one dt per action; 2 actions x 9 ties = 18 rows, and the solution has
+  // one dt per action.
+  const auto out = std::filesystem::temp_directory_path() / "belay_test_schedule";
+  const nlohmann::json result =
+      solve_to_json(std::string(BELAY_CLI_DATA_DIR) + "/good_schedule.yaml", out);
+  bool found = false;
+  for (const auto& f : result["nlp"]["families"])
+    if (f["family"] == "dt_per_action") {
+      found = true;
+      CHECK(f["rows"] == 18);
+    }
+  CHECK(found);
+  const auto dt = result["controls"]["dt"].get<std::vector<double>>();
+  REQUIRE(dt.size() == 20);
+  for (int k = 1; k < 10; ++k) CHECK(dt[k] == Approx(dt[0]).margin(1e-9));
+  for (int k = 11; k < 20; ++k) CHECK(dt[k] == Approx(dt[10]).margin(1e-9));
+  REQUIRE(result["schedule"].size() == 2);
+  CHECK(result["schedule"][1]["action"] == "second");
+  CHECK(result["schedule"][1]["first_interval"] == 10);
+
+  // Terms as a map: an overlay reaches one by name, and null removes one.
+  const config::Node doc = config::parse(R"(
+model: {plugin: cart_pole}
+horizon: {intervals: 10, time: fixed, T: 2.0}
+terms:
+  start: {plugin: initial_state, options: {values: [0, 0, 0, 0]}}
+  effort: {plugin: regularization, options: {variables: [u], at: intervals}}
+  gone: null
+transcription: {plugin: multiple_shooting}
+integrator: {plugin: rk4}
+)",
+                                         "named.yaml");
+  const run::Setup s = run::build_setup(doc, registry());
+  REQUIRE(s.problem->terms().size() == 2);
+  CHECK(s.problem->terms()[1]->family() == "regularization");
+  bool named_role = false;
+  for (const auto& p : s.plugins) named_role |= p.role == "terms.effort";
+  CHECK(named_role);
+  try {
+    (void)run::build_setup(
+        config::parse("model: {plugin: cart_pole}\nhorizon: {intervals: 4, T: 1}\n"
+                      "terms:\n  start: {plugin: initial_state, options: "
+                      "{values: [0, 0, 0, 0], valuez: 1}}\ntranscription: {plugin: "
+                      "multiple_shooting}\n",
+                      "bad.yaml"),
+        registry());
+    FAIL("no ConfigError");
+  } catch (const config::ConfigError& e) {
+    CHECK(e.key() == "terms.start.options.valuez");
+    CHECK(e.line() == 4);
+  }
+}

@@ -1,0 +1,422 @@
+// The rope-biped model (models/rope_biped): variables, the ODE against the Lie-group integration of
+// models/rbd, the inverse dynamics traced into core/sym against the double algorithms on random
+// states, point kinematics against their time derivatives, the spec §2.4 numbers through the
+// model's quantities, every contact term's rows, and loading as plugins.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+
+#include <belay/config.hpp>
+
+#include "belay/models/contact_terms.hpp"
+#include "belay/models/floating_base.hpp"
+#include "belay/plugin/registry.hpp"
+#include "belay/rbd.hpp"
+#include "belay/sym/function.hpp"
+
+namespace models = belay::models;
+namespace ocp = belay::ocp;
+namespace rbd = belay::rbd;
+namespace sym = belay::sym;
+namespace cfg = belay::config;
+namespace plugin = belay::plugin;
+using Catch::Matchers::Contains;
+
+namespace {
+
+const models::RopeBiped& robot() {
+  static const models::RopeBiped r;
+  return r;
+}
+
+// q_nom of spec §2.4 with the ball-y angle alpha and rope length qr.
+Eigen::VectorXd q_nominal(double alpha = 0.3, double qr = 0.3) {
+  Eigen::VectorXd q(17);
+  q << 0, 0, 0, 0, 0, 0, 1, 0.15, 0, 0.5, 0.15, 0, 0.5, 0, alpha, 0, qr;
+  return q;
+}
+
+Eigen::VectorXd random_vector(std::mt19937& rng, int n, double scale) {
+  std::uniform_real_distribution<double> d(-scale, scale);
+  Eigen::VectorXd v(n);
+  for (int i = 0; i < n; ++i) v[i] = d(rng);
+  return v;
+}
+
+std::vector<double> stdvec(const Eigen::VectorXd& v) {
+  return {v.data(), v.data() + v.size()};
+}
+
+// A Function of (x, u) with the given outputs, evaluated at numbers.
+struct Traced {
+  sym::VectorX x = sym::symbols("x", 33), u = sym::symbols("u", 25);
+  Eigen::VectorXd operator()(const sym::VectorX& out, const Eigen::VectorXd& xv,
+                             const Eigen::VectorXd& uv) const {
+    sym::Function f("f", {{"x", x}, {"u", u}}, {{"out", out}});
+    const auto r = f({stdvec(xv), stdvec(uv)})[0];
+    return Eigen::Map<const Eigen::VectorXd>(r.data(), static_cast<Eigen::Index>(r.size()));
+  }
+};
+
+void check_close(const Eigen::VectorXd& a, const Eigen::VectorXd& b, double tol) {
+  REQUIRE(a.size() == b.size());
+  for (int i = 0; i < a.size(); ++i) {
+    INFO("component " << i << ": " << a[i] << " vs " << b[i]);
+    CHECK(std::abs(a[i] - b[i]) <= tol * (1 + std::abs(b[i])));
+  }
+}
+
+struct StageFixture {
+  ocp::VariableSet states = robot().states(), controls = robot().controls(), parameters;
+  ocp::Stage stage(bool with_controls = true) const {
+    ocp::Stage s;
+    s.model = &robot();
+    s.states = &states;
+    s.controls = &controls;
+    s.parameters = &parameters;
+    s.x = sym::symbols("x", 33);
+    if (with_controls) {
+      s.u = sym::symbols("u", 25);
+      s.dt = sym::Expr::symbol("dt");
+    }
+    return s;
+  }
+};
+
+cfg::Options options(const std::string& yaml, const cfg::Schema& schema) {
+  return cfg::validate(cfg::parse(yaml, "t.yaml"), schema, "terms[0].options");
+}
+
+// Rows of a term's output at (x, u).
+Eigen::VectorXd rows_at(const ocp::TermOutput& out, const ocp::Stage& s, const Eigen::VectorXd& x,
+                        const Eigen::VectorXd& u) {
+  sym::Function f("g", {{"x", s.x}, {"u", s.u}}, {{"g", out.rows.g}});
+  const auto r = f({stdvec(x), stdvec(u)})[0];
+  return Eigen::Map<const Eigen::VectorXd>(r.data(), static_cast<Eigen::Index>(r.size()));
+}
+
+}  // namespace
+
+TEST_CASE("rope_biped: variables, bounds, actuation", "[models][rope_biped]") {
+  const auto& r = robot();
+  CHECK(r.name() == "rope_biped");
+  CHECK(r.nq() == 17);
+  CHECK(r.nv() == 16);
+  const auto x = r.states(), u = r.controls();
+  REQUIRE(x.size() == 33);
+  REQUIRE(u.size() == 25);
+  CHECK(x[0].name == "q[0]");
+  CHECK(x[17].name == "v[0]");
+  CHECK(u[16].name == "F_left[0]");
+  CHECK(u[19].name == "F_right[0]");
+  CHECK(u[24].name == "F_rope[2]");
+  CHECK(x[6].guess == 1.0);  // the neutral quaternion
+  CHECK(x.index("q[9]") == 9);
+  CHECK(x[9].lower == 0.4);  // URDF limits: left leg z [0.4, 0.6], rope [0, 10]
+  CHECK(x[9].upper == 0.6);
+  CHECK(x[16].upper == 10.0);
+  CHECK(r.passive() == std::vector<int>{0, 1, 2, 3, 4, 5, 12, 13, 14});
+  CHECK(r.actuated() == std::vector<int>{6, 7, 8, 9, 10, 11, 15});
+  CHECK(r.v_index("rope_extension") == 15);
+  CHECK(r.force_index("rope") == 22);
+  CHECK_THROWS_WITH(r.v_index("knee"), Contains("rope_ball_x"));
+  CHECK_THROWS_WITH(r.force_index("hand"), Contains("left, right, rope"));
+  CHECK(r.quantities() ==
+        std::vector<std::string>{"tau", "com", "left_foot_position", "left_foot_velocity",
+                                 "right_foot_position", "right_foot_velocity", "anchor_position",
+                                 "anchor_velocity", "master_point_position",
+                                 "master_point_velocity", "base_position", "base_velocity"});
+}
+
+TEST_CASE("rope_biped: the ODE is the Lie-group rate of models/rbd", "[models][rope_biped]") {
+  // For a unit quaternion, d/dh integrate(q, v h) at h = 0 is the configuration rate of spec §1:
+  // p' = R v_lin, rho' = rho (x) (omega/2, 0), joints' = v_joints.
+  std::mt19937 rng(7);
+  Traced t;
+  const sym::VectorX f = robot().dynamics(t.x, t.u);
+  for (int trial = 0; trial < 5; ++trial) {
+    Eigen::VectorXd q = rbd::random_configuration(robot().rbd(), rng);
+    q.head(3) = random_vector(rng, 3, 1.0);
+    const Eigen::VectorXd v = random_vector(rng, 16, 2.0), a = random_vector(rng, 16, 3.0);
+    Eigen::VectorXd xv(33), uv = Eigen::VectorXd::Zero(25);
+    xv << q, v;
+    uv.head(16) = a;
+    const Eigen::VectorXd dx = t(f, xv, uv);
+    const double h = 1e-6;
+    const Eigen::VectorXd fd = (rbd::integrate<double>(robot().rbd(), q, Eigen::VectorXd(v * h)) -
+                                rbd::integrate<double>(robot().rbd(), q, Eigen::VectorXd(-v * h))) /
+                               (2 * h);
+    check_close(dx.head(17), fd, 1e-6);
+    check_close(dx.tail(16), a, 0);
+  }
+}
+
+TEST_CASE("rope_biped: traced inverse dynamics equals the double algorithms",
+          "[models][rope_biped][sym]") {
+  // tau = RNEA(q, v, a) - sum_c J_c^T F_c (spec §2.5), on random states, with raw (non-unit)
+  // quaternions too: the model does not normalise unless asked.
+  std::mt19937 rng(11);
+  Traced t;
+  const sym::VectorX tau = robot().tau(t.x, t.u);
+  const rbd::Model& m = robot().rbd();
+  rbd::Data<double> d(m);
+  for (int trial = 0; trial < 8; ++trial) {
+    Eigen::VectorXd q = rbd::random_configuration(m, rng);
+    if (trial % 2) q.segment(3, 4) *= 1.1;
+    const Eigen::VectorXd v = random_vector(rng, 16, 2.0), a = random_vector(rng, 16, 5.0);
+    const Eigen::VectorXd F = random_vector(rng, 9, 300.0);
+    Eigen::VectorXd xv(33), uv(25);
+    xv << q, v;
+    uv << a, F;
+    Eigen::VectorXd expected = rbd::rnea(m, d, q, v, a);
+    rbd::compute_joint_jacobians(m, d, q);
+    const char* frames[3] = {"left_foot", "right_foot", "rope_anchor"};
+    for (int c = 0; c < 3; ++c) {
+      const rbd::Matrix6X<double> J = rbd::get_frame_jacobian(
+          m, d, m.frame_id(frames[c]), rbd::ReferenceFrame::LocalWorldAligned);
+      expected -= J.topRows(3).transpose() * F.segment(3 * c, 3);
+    }
+    check_close(t(tau, xv, uv), expected, 1e-10);
+  }
+}
+
+TEST_CASE("rope_biped: point velocities are the time derivatives of point positions",
+          "[models][rope_biped]") {
+  std::mt19937 rng(5);
+  Traced t;
+  const sym::VectorX f = robot().dynamics(t.x, t.u);
+  for (const char* point : {"left_foot", "right_foot", "anchor", "master_point"}) {
+    INFO(point);
+    const sym::VectorX p = robot().quantity(std::string(point) + "_position", t.x, t.u);
+    const sym::VectorX vel = robot().quantity(std::string(point) + "_velocity", t.x, t.u);
+    Eigen::VectorXd xv(33), uv = Eigen::VectorXd::Zero(25);
+    xv << rbd::random_configuration(robot().rbd(), rng), random_vector(rng, 16, 1.5);
+    const Eigen::VectorXd dx = t(f, xv, uv);
+    const double h = 1e-6;
+    const Eigen::VectorXd fd = (t(p, xv + h * dx, uv) - t(p, xv - h * dx, uv)) / (2 * h);
+    check_close(t(vel, xv, uv), fd, 1e-6);
+  }
+}
+
+TEST_CASE("rope_biped: spec 2.4 numbers through the model's quantities", "[models][rope_biped]") {
+  Traced t;
+  Eigen::VectorXd xv(33), uv = Eigen::VectorXd::Zero(25);
+  xv << q_nominal(), Eigen::VectorXd::Zero(16);
+  const auto q = [&](const char* name) { return t(robot().quantity(name, t.x, t.u), xv, uv); };
+  check_close(q("anchor_position"), Eigen::Vector3d(0.16549, 0, 0.53499), 2e-5);
+  check_close(q("com"), Eigen::Vector3d(0.05106, 0, 0.00863), 2e-5);
+  check_close(q("left_foot_position"), Eigen::Vector3d(0.15, 0.15, 0), 1e-12);
+  check_close(q("right_foot_position"), Eigen::Vector3d(0.15, -0.15, 0), 1e-12);
+  const Eigen::VectorXd tau = q("tau");
+  CHECK(tau[2] == Approx(608.22).margin(0.01));
+  CHECK(tau[4] == Approx(-31.05).margin(0.01));
+  CHECK(tau[8] == Approx(98.1).margin(0.01));
+  CHECK(tau[11] == Approx(98.1).margin(0.01));
+  CHECK(tau[13] == Approx(-1.623).margin(0.001));
+  CHECK(tau[15] == Approx(9.372).margin(0.001));
+  // Spec §7.6: pulling along the rope with tension T lowers tau_rope by T (the rope can pull).
+  const Eigen::VectorXd tip = q("anchor_position"), master = q("master_point_position");
+  const Eigen::VectorXd axis = (tip - master).normalized();
+  uv.segment(22, 3) = 500.0 * axis;
+  CHECK(q("tau")[15] == Approx(9.372 - 500.0).margin(0.01));
+  // The climbing posture (alpha = 0.1, q_r = 2).
+  xv.head(17) = q_nominal(0.1, 2.0);
+  uv.setZero();
+  check_close(q("anchor_position"), Eigen::Vector3d(0.22562, 0, 2.24871), 2e-5);
+  CHECK(q("tau")[15] == Approx(9.761).margin(0.001));
+}
+
+TEST_CASE("rope_biped: normalize_quaternion evaluates kinematics at the unit quaternion",
+          "[models][rope_biped]") {
+  auto s = models::rope_biped_settings();
+  s.normalize_quaternion = true;
+  const models::FloatingBase unit(s);
+  Traced t;
+  Eigen::VectorXd xv(33), uv = Eigen::VectorXd::Zero(25);
+  xv << q_nominal(), Eigen::VectorXd::Zero(16);
+  xv.segment(3, 4) << 0.1, 0.2, 0.0, std::sqrt(1 - 0.05);  // a unit quaternion, not identity
+  const Eigen::VectorXd p1 = t(unit.quantity("anchor_position", t.x, t.u), xv, uv);
+  CHECK(t(robot().quantity("anchor_position", t.x, t.u), xv, uv).isApprox(p1, 1e-12));
+  xv.segment(3, 4) *= 1.3;  // same rotation, not unit
+  CHECK(t(unit.quantity("anchor_position", t.x, t.u), xv, uv).isApprox(p1, 1e-12));
+  CHECK_FALSE(t(robot().quantity("anchor_position", t.x, t.u), xv, uv).isApprox(p1, 1e-3));
+}
+
+TEST_CASE("contact terms: rows, bounds and values", "[models][rope_biped][terms]") {
+  StageFixture fx;
+  const ocp::Stage s = fx.stage();
+  Eigen::VectorXd x(33), u = Eigen::VectorXd::Zero(25);
+  x << q_nominal(), Eigen::VectorXd::Zero(16);
+
+  models::Underactuation ua(options("{}", models::Underactuation::schema()));
+  auto out = ua.build(s);
+  CHECK(ua.family() == "underactuation");
+  CHECK(ua.needs_controls());
+  REQUIRE(out.rows.g.size() == 9);
+  CHECK(out.rows.upper == std::vector<double>(9, 0.0));
+  CHECK(rows_at(out, s, x, u)[2] == Approx(608.22).margin(0.01));  // tau_z of the base
+  CHECK(ua.build(fx.stage(false)).rows.g.size() == 0);             // not at the final node
+
+  models::TorqueBounds tb(options("joints: [left_leg_z, rope_extension]\nlower: [-5, -7]",
+                                  models::TorqueBounds::schema()));
+  out = tb.build(s);
+  REQUIRE(out.rows.g.size() == 2);
+  CHECK(out.rows.lower == std::vector<double>{-5, -7});
+  CHECK(out.rows.upper == std::vector<double>{1000, 10000});  // URDF effort limits
+  CHECK(rows_at(out, s, x, u)[1] == Approx(9.372).margin(0.001));
+  models::TorqueBounds all(options("{}", models::TorqueBounds::schema()));
+  CHECK(all.build(s).rows.g.size() == 7);
+
+  models::RopePullOnly rp(options("{}", models::RopePullOnly::schema()));
+  out = rp.build(s);
+  REQUIRE(out.rows.g.size() == 1);
+  CHECK(out.rows.lower == std::vector<double>{-10000});
+  CHECK(out.rows.upper == std::vector<double>{0});
+
+  models::PointFixed pf(
+      options("q: [0, 0, 0, 0, 0, 0, 1, 0.15, 0, 0.5, 0.15, 0, 0.5, 0, 0.3, 0, "
+              "0.3]",
+              models::PointFixed::schema()));
+  ocp::Stage final_node = s;  // the same symbols, without controls
+  final_node.u = sym::VectorX(0);
+  final_node.dt = sym::Expr();
+  out = pf.build(final_node);  // kinematic: on every node
+  CHECK(rows_at(out, s, x, u).norm() < 1e-12);
+  x[14] = 0.4;  // swing the rope: the anchor moves
+  CHECK(rows_at(out, s, x, u).norm() > 1e-3);
+  x[14] = 0.3;
+
+  models::ContactSurface plane(options("point: left_foot", models::ContactSurface::schema()));
+  out = plane.build(s);
+  REQUIRE(out.rows.g.size() == 1);
+  CHECK(rows_at(out, s, x, u)[0] == Approx(0).margin(1e-12));  // x = 0.15 on the wall
+  models::ContactSurface gap(options("point: right_foot\nsurface: gap\ngap: [-2.5, -1.5]",
+                                     models::ContactSurface::schema()));
+  out = gap.build(s);
+  REQUIRE(out.rows.g.size() == 2);
+  CHECK(rows_at(out, s, x, u)[1] == Approx(0.01 * 2.5 * 1.5));  // z = 0, above the gap
+  CHECK(out.rows.upper[1] == 1e4);
+
+  models::NoSlip ns(options("point: left_foot", models::NoSlip::schema()));
+  out = ns.build(s);
+  REQUIRE(out.rows.g.size() == 3);
+  x[17 + 2] = 0.7;  // base moving up: the foot moves up too
+  CHECK(rows_at(out, s, x, u)[2] == Approx(0.7));
+  x[17 + 2] = 0;
+
+  models::FrictionCone fc(options("contact: left\nmu: 1.0", models::FrictionCone::schema()));
+  out = fc.build(s);
+  REQUIRE(out.rows.g.size() == 5);
+  CHECK(out.rows.lower == std::vector<double>(5, -1000.0));
+  u.segment(16, 3) << -300, 10, 50;  // wall pushes along -x; f = (50, 10, 300) in (t, b, n)
+  const double m = std::sqrt(2.0) / 2;
+  const Eigen::VectorXd cone = rows_at(out, s, x, u);
+  check_close(cone,
+              (Eigen::VectorXd(5) << 50 - m * 300, -50 - m * 300, 10 - m * 300, -10 - m * 300, -300)
+                  .finished(),
+              1e-12);
+  CHECK(fc.build(fx.stage(false)).rows.g.size() == 0);
+
+  models::NoForce nf(options("contact: right", models::NoForce::schema()));
+  out = nf.build(s);
+  REQUIRE(out.rows.g.size() == 3);
+  u.segment(19, 3) << 1, 2, 3;
+  CHECK(rows_at(out, s, x, u) == Eigen::Vector3d(1, 2, 3));
+
+  models::WorkspaceBox wb(
+      options("point: left_foot\nlower: [-0.3, 0.1, -0.1]\nupper: [0.3, 0.25, "
+              "0.01]",
+              models::WorkspaceBox::schema()));
+  out = wb.build(s);
+  CHECK(rows_at(out, s, x, u).isApprox(Eigen::Vector3d(0.15, 0.15, 0.0), 1e-12));
+}
+
+TEST_CASE("contact terms: bad options are config errors at the option",
+          "[models][rope_biped][terms][errors]") {
+  StageFixture fx;
+  auto error_of = [](auto&& f) -> cfg::ConfigError {
+    try {
+      f();
+    } catch (const cfg::ConfigError& e) {
+      return e;
+    }
+    FAIL("no ConfigError");
+    return cfg::ConfigError({}, "", "");
+  };
+  auto e = error_of([&] {
+    models::NoSlip t(options("point: left_hand", models::NoSlip::schema()));
+    (void)t.build(fx.stage());
+  });
+  CHECK(e.key() == "terms[0].options.point");
+  CHECK_THAT(e.message(), Contains("left_foot"));
+  e = error_of([&] {
+    models::TorqueBounds t(options("joints: [knee]", models::TorqueBounds::schema()));
+    (void)t.build(fx.stage());
+  });
+  CHECK(e.key() == "terms[0].options.joints");
+  e = error_of([] { models::PointFixed t(options("{}", models::PointFixed::schema())); });
+  CHECK_THAT(e.message(), Contains("exactly one of position, q"));
+  e = error_of([] {
+    models::FrictionCone t(
+        options("contact: left\nmu: 1\ntangent: [1, 0, 0]", models::FrictionCone::schema()));
+  });
+  CHECK(e.key() == "terms[0].options.tangent");
+  // Another model: the term says which models it needs.
+  const ocp::VariableSet none;
+  ocp::Stage other = fx.stage();
+  struct Dummy : ocp::Model {
+    std::string name() const override { return "dummy"; }
+    ocp::VariableSet states() const override { return {}; }
+    ocp::VariableSet controls() const override { return {}; }
+    sym::VectorX dynamics(const sym::VectorX& x, const sym::VectorX&) const override { return x; }
+  } dummy;
+  other.model = &dummy;
+  e = error_of([&] {
+    models::NoForce t(options("contact: left", models::NoForce::schema()));
+    (void)t.build(other);
+  });
+  CHECK_THAT(e.message(), Contains("'dummy'") && Contains("rope_biped"));
+}
+
+TEST_CASE("rope_biped and the contact terms load as plugins", "[models][rope_biped][plugins]") {
+  plugin::SearchOptions o;
+  o.directories = {BELAY_TEST_PLUGIN_DIR};
+  o.use_environment = false;
+  o.use_default_directories = false;
+  const plugin::Registry registry(o);
+  auto model = registry.create<ocp::Model>("model", "rope_biped");
+  REQUIRE(model);
+  CHECK(model->states().size() == 33);
+  // A term from one plugin library recognises the model made by another (RTTI across plugins).
+  auto term = registry.create<ocp::Term>("term", "underactuation");
+  const ocp::VariableSet states = model->states(), controls = model->controls(), parameters;
+  ocp::Stage s;
+  s.model = model.get();
+  s.states = &states;
+  s.controls = &controls;
+  s.parameters = &parameters;
+  s.x = sym::symbols("x", 33);
+  s.u = sym::symbols("u", 25);
+  s.dt = sym::Expr::symbol("dt");
+  CHECK(term->build(s).rows.g.size() == 9);
+  for (const char* name : {"torque_bounds", "rope_pull_only", "point_fixed", "contact_surface",
+                           "no_slip", "friction_cone", "no_force", "workspace_box"})
+    CHECK(registry.find("term", name).name == name);
+  // floating_base: any URDF, contacts and points from the options.
+  auto fb = registry.create<ocp::Model>(
+      "model", "floating_base",
+      cfg::parse("urdf: " + std::string(BELAY_TEST_URDF) + "\ncontacts: {foot: left_foot}",
+                 "m.yaml"),
+      "model.options");
+  CHECK(fb->controls().size() == 16 + 3);
+  try {
+    (void)registry.create<ocp::Model>("model", "rope_biped",
+                                      cfg::parse("contacts: {hand: left_hand}", "m.yaml"),
+                                      "model.options");
+    FAIL("no ConfigError");
+  } catch (const cfg::ConfigError& e) {
+    CHECK(e.key() == "model.options.contacts");
+    CHECK_THAT(e.message(), Contains("unknown frame 'left_hand'"));
+  }
+}
