@@ -11,8 +11,10 @@
 
 #include "belay/models/contact_terms.hpp"
 #include "belay/models/floating_base.hpp"
+#include "belay/nlp/derivative_check.hpp"
 #include "belay/plugin/registry.hpp"
 #include "belay/rbd.hpp"
+#include "belay/run/setup.hpp"
 #include "belay/sym/function.hpp"
 
 namespace models = belay::models;
@@ -149,6 +151,47 @@ TEST_CASE("rope_biped: the ODE is the Lie-group rate of models/rbd", "[models][r
                                (2 * h);
     check_close(dx.head(17), fd, 1e-6);
     check_close(dx.tail(16), a, 0);
+  }
+}
+
+TEST_CASE("rope_biped: the Lie-group step is the exact flow for a constant body velocity",
+          "[models][rope_biped]") {
+  // With a = 0 the body twist is constant: the flow of the ODE is q (+) h v exactly, which the
+  // lie_group step gives; compare with RK4 on the ODE with many small steps. The quaternion stays
+  // unit (to rounding), also with a != 0.
+  auto s = models::rope_biped_settings();
+  s.lie_group = true;
+  const models::FloatingBase lie(s);
+  CHECK_FALSE(robot().discrete_step(sym::symbols("x", 33), sym::symbols("u", 25), sym::Expr(0.1)));
+  std::mt19937 rng(21);
+  Traced t;
+  const sym::Expr h = sym::Expr::symbol("h");
+  const auto step = lie.discrete_step(t.x, t.u, h);
+  REQUIRE(step);
+  sym::Function f("step", {{"x", t.x}, {"u", t.u}, {"h", sym::VectorX::Constant(1, h)}},
+                  {{"next", *step}});
+  const sym::VectorX ode = lie.dynamics(t.x, t.u);
+  for (int trial = 0; trial < 3; ++trial) {
+    Eigen::VectorXd xv(33), uv = Eigen::VectorXd::Zero(25);
+    xv << rbd::random_configuration(lie.rbd(), rng), random_vector(rng, 16, 2.0);
+    xv.head(3) = random_vector(rng, 3, 1.0);
+    const double H = 0.05;
+    const auto r = f({stdvec(xv), stdvec(uv), {H}})[0];
+    const Eigen::Map<const Eigen::VectorXd> next(r.data(), 33);
+    Eigen::VectorXd y = xv;  // RK4 on the ODE, 200 steps
+    const int n = 200;
+    const double dt = H / n;
+    for (int k = 0; k < n; ++k) {
+      const Eigen::VectorXd k1 = t(ode, y, uv), k2 = t(ode, y + 0.5 * dt * k1, uv),
+                            k3 = t(ode, y + 0.5 * dt * k2, uv), k4 = t(ode, y + dt * k3, uv);
+      y += dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+    }
+    check_close(next, y, 1e-9);
+    uv.head(16) = random_vector(rng, 16, 50.0);
+    const auto r2 = f({stdvec(xv), stdvec(uv), {H}})[0];
+    const Eigen::Map<const Eigen::VectorXd> next2(r2.data(), 33);
+    CHECK(next2.segment(3, 4).norm() == Approx(1.0).epsilon(1e-12));
+    check_close(next2.tail(16), xv.tail(16) + H * uv.head(16), 1e-12);
   }
 }
 
@@ -418,5 +461,40 @@ TEST_CASE("rope_biped and the contact terms load as plugins", "[models][rope_bip
   } catch (const cfg::ConfigError& e) {
     CHECK(e.key() == "model.options.contacts");
     CHECK_THAT(e.message(), Contains("unknown frame 'left_hand'"));
+  }
+}
+
+TEST_CASE("rope_biped: the rappelling NLP's derivatives equal finite differences",
+          "[models][rope_biped][derivatives]") {
+  // The short jump of tests/cli/data/mini_jump.yaml (every contact term, the paper's boxes), at
+  // random points near the initial guess: gradient, Jacobian and Lagrangian Hessian.
+  plugin::SearchOptions o;
+  o.directories = {BELAY_TEST_PLUGIN_DIR};
+  o.use_environment = false;
+  o.use_default_directories = false;
+  plugin::Registry registry(o);
+  belay::run::Setup s = belay::run::load_setup(BELAY_TEST_MINI_JUMP, {}, registry);
+  auto d = s.transcription->transcribe(*s.problem, s.integrator);
+  std::vector<double> x0(static_cast<std::size_t>(d->nlp().n_var()));
+  d->nlp().initial_guess(x0);
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  for (int trial = 0; trial < 4; ++trial) {
+    if (trial == 2) {  // the same with the Lie-group step in the continuity rows
+      s = belay::run::load_setup(BELAY_TEST_MINI_JUMP, {"model.options.integration=lie_group"},
+                                 registry);
+      d = s.transcription->transcribe(*s.problem, s.integrator);
+    }
+    auto& nlp = d->nlp();
+    std::vector<double> x = x0;
+    for (double& v : x) v += 0.05 * noise(rng) * (1 + std::abs(v));
+    belay::nlp::DerivativeCheckOptions opt;
+    opt.lambda.resize(static_cast<std::size_t>(nlp.n_con()));
+    for (double& l : opt.lambda) l = noise(rng);
+    const auto report = belay::nlp::check_derivatives(nlp, x, opt);
+    INFO(report.summary());
+    CHECK(report.ok);
+    CHECK(report.jacobian.checked);
+    CHECK(report.hessian.checked);
   }
 }

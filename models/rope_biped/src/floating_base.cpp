@@ -81,6 +81,10 @@ config::Schema FloatingBase::schema() {
       Option::boolean("normalize_quaternion")
           .default_value(false)
           .doc("Evaluate kinematics and dynamics at rho/|rho| (the ODE integrates raw rho)"),
+      Option::enumeration("integration", {"quaternion_ode", "lie_group"})
+          .default_value("quaternion_ode")
+          .doc("quaternion_ode: the integrator steps the ODE (the paper's); lie_group: the model "
+               "steps each interval on the configuration's Lie group"),
   };
 }
 
@@ -101,6 +105,7 @@ FloatingBase::FloatingBase(const config::Options& o, const Settings& defaults)
         if (o.has("contacts")) s.contacts = points_from(o, "contacts");
         if (o.has("points")) s.points = points_from(o, "points");
         s.normalize_quaternion = o.get<bool>("normalize_quaternion");
+        s.lie_group = o.get<std::string>("integration") == "lie_group";
         try {
           FloatingBase check(s);  // frame names, duplicates: reported at the option
         } catch (const rbd::Error& e) {
@@ -172,6 +177,18 @@ VectorX FloatingBase::dynamics(const VectorX& x, const VectorX& u) const {
   }
   dx.tail(nv_) = u.head(nv_);
   return dx;
+}
+
+std::optional<VectorX> FloatingBase::discrete_step(const VectorX& x, const VectorX& u,
+                                                   const Expr& h) const {
+  if (!settings_.lie_group) return std::nullopt;
+  const int nq_ = nq(), nv_ = nv();
+  const VectorX q = x.head(nq_), v = x.segment(nq_, nv_), a = u.head(nv_);
+  const VectorX dq = h * (v + (0.5 * h) * a);
+  VectorX next(nq_ + nv_);
+  next.head(nq_) = rbd::integrate<Expr>(*rbd_, q, dq);
+  next.tail(nv_) = v + h * a;
+  return next;
 }
 
 VectorX FloatingBase::tau(const VectorX& x, const VectorX& u) const {

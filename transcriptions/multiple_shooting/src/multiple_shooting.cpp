@@ -164,7 +164,8 @@ class Builder {
                   xn = sym::symbols("x_next", L_.nx), p = sym::symbols("p", L_.np);
     const VectorX um = u.head(L_.nu_model);
     const ocp::Ode f = [this](const VectorX& xa, const VectorX& ua) { return dynamics(xa, ua); };
-    const VectorX xe = integrator_.step(f, x, um, dt_expr(u, p));
+    const std::optional<VectorX> own = model_.discrete_step(x, um, dt_expr(u, p));
+    const VectorX xe = own ? *own : integrator_.step(f, x, um, dt_expr(u, p));
     if (xe.size() != L_.nx)
       fail("integrator '" + integrator_.name() + "' returned " + std::to_string(xe.size()) +
            " states for " + std::to_string(L_.nx));

@@ -10,6 +10,7 @@
 // any workspace it needs lives in the expressions it returns.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -30,6 +31,15 @@ class Model {
   virtual VariableSet controls() const = 0;
   // x' = f(x, u); x and u have the sizes of states() and controls().
   virtual sym::VectorX dynamics(const sym::VectorX& x, const sym::VectorX& u) const = 0;
+
+  // A model whose configuration lives on a Lie group may step an interval itself, x_{k+1} of
+  // (x_k, u_k, h): transcriptions that step intervals (multiple shooting) then use it instead of
+  // their integrator. nullopt (the default): integrate dynamics() with the integrator.
+  virtual std::optional<sym::VectorX> discrete_step(const sym::VectorX& /*x*/,
+                                                    const sym::VectorX& /*u*/,
+                                                    const sym::Expr& /*h*/) const {
+    return std::nullopt;
+  }
 
   // Named quantities of (x, u) for terms; e.g. "energy". Empty by default.
   virtual std::vector<std::string> quantities() const { return {}; }

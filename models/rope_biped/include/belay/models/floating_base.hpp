@@ -21,6 +21,12 @@
 //
 // Option normalize_quaternion evaluates kinematics and dynamics at rho/|rho| (the ODE still
 // integrates the raw 4 numbers): an improvement over the paper formulation, off by default.
+// Option integration: lie_group makes the model step its intervals itself (discrete_step) on
+// the configuration's Lie group: with a held constant over the interval,
+//   v_{k+1} = v_k + h a,   q_{k+1} = integrate(q_k, h (v_k + h a / 2))
+// (models/rbd's exponential map, exact for the free-flyer when the body velocity keeps its
+// direction), so the quaternion stays on the unit sphere; the default, quaternion_ode, leaves the
+// stepping to the integrator on the ODE above (the paper's RK4).
 //
 // Quantities (ocp::Model::quantity, for terms, expressions and results): "tau" (nv; needs
 // controls), "com" (3), and for each named point P (contacts and extra points): "P_position" and
@@ -57,6 +63,7 @@ class FloatingBase : public ocp::Model {
     std::vector<NamedPoint> contacts;  // each adds a force control F_<name>
     std::vector<NamedPoint> points;    // extra points with _position/_velocity quantities
     bool normalize_quaternion = false;
+    bool lie_group = false;  // integration: lie_group
   };
   // Throws rbd::ModelError for a bad URDF, std::invalid_argument for an unknown frame, a duplicate
   // name or a URDF without a free-flyer root.
@@ -74,6 +81,8 @@ class FloatingBase : public ocp::Model {
   ocp::VariableSet states() const override;
   ocp::VariableSet controls() const override;
   sym::VectorX dynamics(const sym::VectorX& x, const sym::VectorX& u) const override;
+  std::optional<sym::VectorX> discrete_step(const sym::VectorX& x, const sym::VectorX& u,
+                                            const sym::Expr& h) const override;
   std::vector<std::string> quantities() const override;
   sym::VectorX quantity(std::string_view name, const sym::VectorX& x,
                         const sym::VectorX& u) const override;
