@@ -88,34 +88,38 @@ config::Schema FloatingBase::schema() {
   };
 }
 
-FloatingBase::FloatingBase(const config::Options& o, const Settings& defaults)
-    : FloatingBase([&] {
-        Settings s = defaults;
-        if (o.has("urdf")) {
-          std::filesystem::path p = o.get<std::string>("urdf");
-          const std::string& file = o.location("urdf").file;
-          if (p.is_relative() && !file.empty() && file.front() != '<')
-            p = std::filesystem::path(file).parent_path() / p;
-          if (!std::filesystem::exists(p)) o.fail("urdf", "no such file: " + p.string());
-          s.urdf_file = p.string();
-          s.urdf_xml.clear();
-        } else if (s.urdf_file.empty() && s.urdf_xml.empty()) {
-          o.fail("urdf", "a URDF file is required");
-        }
-        if (o.has("contacts")) s.contacts = points_from(o, "contacts");
-        if (o.has("points")) s.points = points_from(o, "points");
-        s.normalize_quaternion = o.get<bool>("normalize_quaternion");
-        s.lie_group = o.get<std::string>("integration") == "lie_group";
-        try {
-          FloatingBase check(s);  // frame names, duplicates: reported at the option
-        } catch (const rbd::Error& e) {
-          o.fail(o.has("urdf") ? "urdf" : "contacts", e.what());
-        } catch (const std::invalid_argument& e) {
-          const std::string what = e.what();
-          o.fail(what.find("point '") != std::string::npos ? "points" : "contacts", what);
-        }
-        return s;
-      }()) {}
+namespace {
+// The settings the options give, over `defaults` (the URDF path resolved against the config).
+FloatingBase::Settings settings_from(const config::Options& o, FloatingBase::Settings s) {
+  if (o.has("urdf")) {
+    std::filesystem::path p = o.get<std::string>("urdf");
+    const std::string& file = o.location("urdf").file;
+    if (p.is_relative() && !file.empty() && file.front() != '<')
+      p = std::filesystem::path(file).parent_path() / p;
+    if (!std::filesystem::exists(p)) o.fail("urdf", "no such file: " + p.string());
+    s.urdf_file = p.string();
+    s.urdf_xml.clear();
+  } else if (s.urdf_file.empty() && s.urdf_xml.empty()) {
+    o.fail("urdf", "a URDF file is required");
+  }
+  if (o.has("contacts")) s.contacts = points_from(o, "contacts");
+  if (o.has("points")) s.points = points_from(o, "points");
+  s.normalize_quaternion = o.get<bool>("normalize_quaternion");
+  s.lie_group = o.get<std::string>("integration") == "lie_group";
+  return s;
+}
+}  // namespace
+
+// A bad URDF, frame name or duplicate is reported at the option that gave it (the URDF is loaded
+// once, by the constructor this one delegates to).
+FloatingBase::FloatingBase(const config::Options& o, const Settings& defaults) try
+    : FloatingBase(settings_from(o, defaults)) {
+} catch (const rbd::Error& e) {
+  o.fail(o.has("urdf") ? "urdf" : "contacts", e.what());
+} catch (const std::invalid_argument& e) {
+  const std::string what = e.what();
+  o.fail(what.find("point '") != std::string::npos ? "points" : "contacts", what);
+}
 
 int FloatingBase::nq() const {
   return rbd_->nq();
