@@ -77,6 +77,36 @@ TEST_CASE("replay: a solved result holds, a tampered one does not", "[run][repla
                     Contains("not a belay result"));
 }
 
+TEST_CASE("replay: named terms keep their order, so the multipliers match the rows",
+          "[run][replay]") {
+  // JSON objects sort their keys; the rows of named terms (and their multipliers) follow the
+  // file's order. The replayed stationarity must be that of the converged solve.
+  const auto out = std::filesystem::temp_directory_path() / "belay_test_replay_named";
+  const nlohmann::json result =
+      solve_to_json(std::string(BELAY_CLI_DATA_DIR) + "/named_terms.yaml", out);
+  run::Setup s = run::setup_from_result(result, registry());
+  auto d = s.transcription->transcribe(*s.problem, s.integrator);
+  const auto z = result["decision_vector"].get<std::vector<double>>();
+  const auto lg = result["multipliers"]["constraints"].get<std::vector<double>>();
+  const auto lx = result["multipliers"]["bounds"].get<std::vector<double>>();
+  const run::ReplayReport r = run::replay(d->nlp(), z, lg, lx);
+  REQUIRE(r.families.size() == 3);
+  CHECK(r.families[1].family == "initial_state");
+  CHECK(r.families[2].family == "final_state");
+  CHECK(r.within(1e-7));
+  CHECK(r.dual_infeasibility < 1e-6);
+
+  // The same document without its YAML text falls back to the JSON (sorted) form: the rows of
+  // "goal" now come first and the multipliers no longer match them.
+  nlohmann::json sorted = result;
+  sorted.erase("config_yaml");
+  run::Setup s2 = run::setup_from_result(sorted, registry());
+  auto d2 = s2.transcription->transcribe(*s2.problem, s2.integrator);
+  const run::ReplayReport r2 = run::replay(d2->nlp(), z, lg, lx);
+  CHECK(r2.families[1].family == "final_state");
+  CHECK(r2.dual_infeasibility > 1e-3);
+}
+
 TEST_CASE("configs: named terms, a null term, dt_per_action", "[run][config]") {
   // good_schedule.yaml: one dt per action; 2 actions x 9 ties = 18 rows, and the solution has
   // one dt per action.

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "belay/config/json.hpp"
+#include "belay/config/load.hpp"
 
 namespace belay::run {
 
@@ -85,8 +86,12 @@ Setup setup_from_result(const nlohmann::json& result, plugin::Registry& registry
     throw std::invalid_argument(
         "not a belay result (no \"format\": \"belay-result/1\" or no config)");
   const std::string file = result.value("config_file", std::string("result.json"));
-  Setup s =
-      build_setup(config::from_json(result["config"], config::Location{file, 0, 0}), registry);
+  // Prefer the YAML text: it keeps the order of named terms, hence of the rows and multipliers.
+  const auto yaml = result.find("config_yaml");
+  Setup s = build_setup(yaml != result.end() && yaml->is_string()
+                            ? config::parse(yaml->get<std::string>(), file)
+                            : config::from_json(result["config"], config::Location{file, 0, 0}),
+                        registry);
   s.file = file;
   return s;
 }

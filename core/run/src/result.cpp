@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "belay/config/json.hpp"
+#include "belay/config/load.hpp"
 #include "belay/sym/function.hpp"
 
 namespace belay::run {
@@ -96,6 +97,9 @@ json result_json(const Setup& setup, ocp::Discretization& disc, const nlp::Resul
   json j;
   j["format"] = "belay-result/1";
   j["config"] = config::to_json(setup.config);
+  // JSON objects do not keep key order, and the order of named terms fixes the order of the
+  // constraint rows (and so of the multipliers): the YAML text keeps it for a replay.
+  j["config_yaml"] = config::to_yaml(setup.config);
   j["config_file"] = setup.file.string();
   json plugins = json::array();
   for (const auto& p : setup.plugins)
