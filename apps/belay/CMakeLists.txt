@@ -20,6 +20,18 @@ target_compile_definitions(belay PRIVATE BELAY_PLOT_SCRIPT_INSTALLED="${belay_pl
                            BELAY_PLOT_SCRIPT_SOURCE="${CMAKE_CURRENT_SOURCE_DIR}/plot/belay_plot.py")
 install(FILES plot/belay_plot.py DESTINATION ${CMAKE_INSTALL_DATADIR}/belay
         PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
+# belay bench: runs `belay solve` processes of this executable; its plots are drawn by
+# plot/belay_bench_plot.py, installed next to belay_plot.py.
+target_sources(belay PRIVATE bench_cmd.cpp bench/sweep.cpp bench/runner.cpp bench/report.cpp)
+file(RELATIVE_PATH belay_bench_plot_rel ${CMAKE_INSTALL_FULL_BINDIR}
+     ${CMAKE_INSTALL_FULL_DATADIR}/belay/belay_bench_plot.py)
+target_compile_definitions(belay PRIVATE BELAY_BENCH_PLOT_SCRIPT_INSTALLED="${belay_bench_plot_rel}"
+                           BELAY_BENCH_PLOT_SCRIPT_SOURCE="${CMAKE_CURRENT_SOURCE_DIR}/plot/belay_bench_plot.py"
+                           BELAY_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+install(FILES plot/belay_bench_plot.py DESTINATION ${CMAKE_INSTALL_DATADIR}/belay
+        PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
+# belay view: view/CMakeLists.txt (the page's JavaScript is bundled with npm at build time).
+add_subdirectory(view)
 install(TARGETS belay RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 if(BELAY_BUILD_TESTS)
   add_test(NAME app:version COMMAND belay --version)

@@ -17,6 +17,8 @@ Command add_replay(CLI::App& app);
 Command add_plugins(CLI::App& app);
 Command add_plot(CLI::App& app);
 Command add_model(CLI::App& app);
+Command add_view(CLI::App& app);
+Command add_bench(CLI::App& app);
 
 // Runs f, turning bad-input exceptions into a message on stderr and exit code 2.
 int guarded(const std::function<int()>& f);

@@ -16,6 +16,8 @@ int main(int argc, char** argv) {
   auto plugins = belay::app::add_plugins(app);
   auto plot = belay::app::add_plot(app);
   auto model = belay::app::add_model(app);
+  auto view = belay::app::add_view(app);
+  auto bench = belay::app::add_bench(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -28,6 +30,8 @@ int main(int argc, char** argv) {
   if (app.got_subcommand("plugins")) return belay::app::guarded(plugins);
   if (app.got_subcommand("plot")) return belay::app::guarded(plot);
   if (app.got_subcommand("model")) return belay::app::guarded(model);
+  if (app.got_subcommand("view")) return belay::app::guarded(view);
+  if (app.got_subcommand("bench")) return belay::app::guarded(bench);
   std::cout << app.help();
   return 0;
 }

@@ -1,3 +1,4 @@
+#include <chrono>
 #include <iostream>
 #include <memory>
 
@@ -25,14 +26,23 @@ Command add_solve(CLI::App& app) {
   cmd->add_option("--set", a->sets, "Override a config value: key.path=value")->take_all();
   cmd->add_option("-o,--output", a->out, "Output directory")->capture_default_str();
   return [a] {
+    const auto start = std::chrono::steady_clock::now();
     plugin::Registry registry;
     run::Setup s = run::load_setup(a->file, a->sets, registry);
     if (!s.solver) throw std::invalid_argument(a->file + ": the config has no 'solver' section");
     auto disc = s.transcription->transcribe(*s.problem, s.integrator);
     auto& nlp = disc->nlp();
-    std::cout << fmt::format("belay: {} variables, {} constraints\n", nlp.n_var(), nlp.n_con());
+    const double setup_time =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    // One line with the NLP's size before the solve: belay bench reads it when a run is killed.
+    std::cout << fmt::format(
+        "belay: {} variables, {} constraints, {} Jacobian and {} Hessian nonzeros, setup {:.3f} "
+        "s\n",
+        nlp.n_var(), nlp.n_con(), nlp.jacobian_pattern().nnz(), nlp.hessian_pattern().nnz(),
+        setup_time);
+    std::cout.flush();
     nlp::Result r = s.solver->solve(nlp);
-    run::write_result(a->out, s, *disc, r);
+    run::write_result(a->out, s, *disc, r, setup_time);
     std::cout << fmt::format(
         "belay: {} after {} iterations, objective {:.10g}, violation {:.3g}, {:.3f} s ({:.3f} s in "
         "evaluations)\n",

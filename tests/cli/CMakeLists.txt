@@ -117,3 +117,45 @@ belay_cli_test(rappelling-dt-per-action 0 ARGS check ${rappelling}/jump.yaml
   --set horizon.dt_per_action=true MATCH "constraints +6576" "dt_per_action +90 rows")
 belay_cli_test(replay-not-a-result 2 ARGS replay plot_no_format.json MATCH "not a belay result")
 belay_cli_test(replay-missing 2 ARGS replay no_such_result.json MATCH "no_such_result.json: cannot open")
+
+# belay bench (apps/belay/bench): the runner and the --set text of sweep values directly (their
+# sources compiled in), then the command end to end on benchmarks/sweeps/quick.yaml and on a run
+# over its time limit; then bad sweep files, each exit code 2 naming the file, line and key.
+find_package(fmt REQUIRED)
+set(bench_src ${PROJECT_SOURCE_DIR}/apps/belay/bench)
+belay_add_test(test_bench SOURCES test_bench.cpp ${bench_src}/sweep.cpp ${bench_src}/runner.cpp
+               ${bench_src}/report.cpp LIBS belay::run fmt::fmt nlohmann_json::nlohmann_json)
+if(TARGET test_bench)
+  target_include_directories(test_bench PRIVATE ${PROJECT_SOURCE_DIR}/apps/belay)
+  target_compile_definitions(test_bench PRIVATE BELAY_EXE="$<TARGET_FILE:belay>"
+                             BELAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             BELAY_CLI_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+                             BELAY_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/bench")
+  add_dependencies(test_bench belay belay_model_cart_pole belay_model_brachistochrone
+                   belay_model_hanging_chain belay_term_initial_state belay_term_final_state
+                   belay_term_regularization belay_term_min_time belay_plugin_multiple_shooting
+                   belay_plugin_direct_collocation belay_plugin_rk4 belay_plugin_ipopt)
+endif()
+set(sweeps ${PROJECT_SOURCE_DIR}/benchmarks/sweeps)
+belay_cli_test(bench-dry-run 0 ARGS bench ${sweeps}/quick.yaml --dry-run
+  MATCH "ok, 6 runs" "B1 N=10 hs/-/ipopt" "--set horizon.intervals=10"
+        "--set 'transcription={plugin: direct_collocation, options: {method: hermite_simpson}}'")
+belay_cli_test(bench-standard-valid 0 ARGS bench ${sweeps}/standard.yaml --dry-run
+  MATCH "B1 N=200 radau3/-/ipopt" "B4 n=8 ms/rk4/ipopt" "jump ms/rk4/ipopt")
+belay_cli_test(bench-missing-sweep 2 ARGS bench no_such_sweep.yaml MATCH "no_such_sweep.yaml")
+belay_cli_test(bench-bad-key 2 ARGS bench bench_bad_key.yaml
+  MATCH "bench_bad_key.yaml:5:" "transcriptions\\[0\\].optoins" "unknown")
+belay_cli_test(bench-unknown-plugin 2 ARGS bench bench_unknown_plugin.yaml
+  MATCH "bench_unknown_plugin.yaml:5:" "solvers\\[0\\].plugin" "ipot" "ipopt")
+belay_cli_test(bench-missing-problem 2 ARGS bench bench_missing_file.yaml
+  MATCH "bench_missing_file.yaml:4:" "problems\\[1\\].config" "no such file: .*no_such_problem.yaml")
+belay_cli_test(bench-bad-pattern 2 ARGS bench bench_bad_pattern.yaml
+  MATCH "bench_bad_pattern.yaml:7:" "exclude\\[0\\].transcription" "no transcription is called 'hermite'")
+belay_cli_test(bench-bad-set 2 ARGS bench bench_bad_set.yaml
+  MATCH "bench_bad_set.yaml:6:" "horizon.intervalz" "in run B1")
+belay_cli_test(bench-bad-option 2 ARGS bench bench_bad_option.yaml
+  MATCH "bench_bad_option.yaml:7:" "transcription.options.degree" "in run B1 radau9/-/ipopt|in run B1 radau9/rk4/ipopt")
+belay_cli_test(bench-no-runs 2 ARGS bench bench_empty.yaml MATCH "bench_empty.yaml" "leave no run")
+belay_cli_test(bench-optional 0 ARGS bench bench_optional.yaml --dry-run
+  MATCH "note: solvers\\[1\\]: the nlp_solver plugin 'no_such_solver' is not installed"
+        "ok, 2 runs")

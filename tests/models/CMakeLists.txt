@@ -15,9 +15,11 @@ if(TARGET models_rope_biped)
                    belay_term_point_fixed belay_term_contact_surface belay_term_no_slip
                    belay_term_friction_cone belay_term_no_force belay_term_workspace_box
                    belay_term_initial_state belay_term_tracking belay_term_bounds
-                   belay_plugin_multiple_shooting belay_plugin_rk4 belay_plugin_ipopt)
+                   belay_term_regularization belay_plugin_multiple_shooting belay_plugin_rk4
+                   belay_plugin_ipopt)
   target_compile_definitions(models_rope_biped PRIVATE
     BELAY_TEST_PLUGIN_DIR="${BELAY_PLUGIN_BUILD_DIR}"
     BELAY_TEST_URDF="${PROJECT_SOURCE_DIR}/models/rope_biped/urdf/rope_biped.urdf"
-    BELAY_TEST_MINI_JUMP="${PROJECT_SOURCE_DIR}/tests/cli/data/mini_jump.yaml")
+    BELAY_TEST_MINI_JUMP="${PROJECT_SOURCE_DIR}/tests/cli/data/mini_jump.yaml"
+    BELAY_TEST_MINI_JUMP_REGULARIZED="${PROJECT_SOURCE_DIR}/tests/cli/data/mini_jump_regularized.yaml")
 endif()

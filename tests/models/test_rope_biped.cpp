@@ -5,6 +5,9 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
 #include <random>
 
 #include <belay/config.hpp>
@@ -14,6 +17,8 @@
 #include "belay/nlp/derivative_check.hpp"
 #include "belay/plugin/registry.hpp"
 #include "belay/rbd.hpp"
+#include "belay/run/replay.hpp"
+#include "belay/run/result.hpp"
 #include "belay/run/setup.hpp"
 #include "belay/sym/function.hpp"
 
@@ -497,4 +502,44 @@ TEST_CASE("rope_biped: the rappelling NLP's derivatives equal finite differences
     CHECK(report.jacobian.checked);
     CHECK(report.hessian.checked);
   }
+}
+
+TEST_CASE("rope_biped: the regularized short jump converges and its replay holds",
+          "[models][rope_biped][solve]") {
+  // Ipopt's word is not taken: the saved result is rebuilt from result.json and every row is
+  // evaluated again. The rope never pushes, the anchor stays put, stance feet stay on the wall
+  // without slipping and inside the cone, flight feet carry no force, passive joints no torque.
+  plugin::SearchOptions o;
+  o.directories = {BELAY_TEST_PLUGIN_DIR};
+  o.use_environment = false;
+  o.use_default_directories = false;
+  plugin::Registry registry(o);
+  belay::run::Setup s = belay::run::load_setup(BELAY_TEST_MINI_JUMP_REGULARIZED, {}, registry);
+  auto d = s.transcription->transcribe(*s.problem, s.integrator);
+  const belay::nlp::Result r = s.solver->solve(d->nlp());
+  INFO(r.stats.status << " after " << r.stats.iterations << " iterations");
+  REQUIRE(r.stats.success);
+  const auto out = std::filesystem::temp_directory_path() / "belay_test_mini_jump";
+  belay::run::write_result(out, s, *d, r);
+  std::ifstream is(out / "result.json");
+  const auto result = nlohmann::json::parse(is);
+
+  belay::run::Setup again = belay::run::setup_from_result(result, registry);
+  auto d2 = again.transcription->transcribe(*again.problem, again.integrator);
+  const auto z = result["decision_vector"].get<std::vector<double>>();
+  const belay::run::ReplayReport rep = belay::run::replay(d2->nlp(), z);
+  std::map<std::string, double> worst;
+  for (const auto& f : rep.families) worst[f.family] = f.max_violation;
+  for (const char* f : {"rope_pull_only", "anchor", "contact_surface", "no_slip", "friction_cone",
+                        "flight", "torque_bounds"}) {
+    INFO(f);
+    REQUIRE(worst.contains(f));
+    CHECK(worst[f] <= 1e-6);
+  }
+  CHECK(worst["underactuation"] <= 1e-5);
+  CHECK(worst["continuity"] <= 1e-5);
+  CHECK(rep.bound_violation <= 1e-8);
+  // The rope's own torque, from the saved quantities: it pulls (tau_rope <= 0) at every interval.
+  const auto& tau = result["quantities"]["tau"];
+  for (std::size_t k = 0; k + 1 < tau.size(); ++k) CHECK(tau[k][15].get<double>() <= 1e-6);
 }

@@ -32,3 +32,20 @@ if(TARGET test_collocation)
     target_compile_definitions(test_collocation PRIVATE BELAY_TEST_HAVE_IPOPT)
   endif()
 endif()
+
+# CVODES (integrators/cvodes): numeric Functions, Function blocks, the step against RK4 and finite
+# differences, multiple shooting with it, its plugin, and B2 / B4 from their configs with Ipopt.
+belay_add_test(test_cvodes SOURCES test_cvodes.cpp
+  LIBS belay::cvodes belay::integrators belay::multiple_shooting belay::classic_models belay::run
+       belay::plugin)
+if(TARGET test_cvodes)
+  add_dependencies(test_cvodes belay_plugin_cvodes belay_plugin_multiple_shooting belay_plugin_rk4
+                   belay_model_van_der_pol belay_model_hanging_chain belay_term_initial_state
+                   belay_term_final_state belay_term_regularization belay_term_expression)
+  target_compile_definitions(test_cvodes PRIVATE
+    BELAY_TEST_PLUGIN_DIR="${BELAY_PLUGIN_BUILD_DIR}" BELAY_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  if(TARGET belay_plugin_ipopt)
+    add_dependencies(test_cvodes belay_plugin_ipopt)
+    target_compile_definitions(test_cvodes PRIVATE BELAY_TEST_HAVE_IPOPT)
+  endif()
+endif()

@@ -140,7 +140,9 @@ DerivativeReport check_derivatives(Problem& problem, std::span<const double> x_i
     if ((jac && (options.jacobian || options.hessian)) || (hess && options.hessian)) fail(p);
   }
   bool jac_ok = options.jacobian && jac_pattern_ok;
-  bool hess_ok = options.hessian && hess_pattern_ok && (m == 0 || jac_pattern_ok);
+  // A problem without a Hessian has nothing to check there.
+  bool hess_ok =
+      options.hessian && problem.has_hessian() && hess_pattern_ok && (m == 0 || jac_pattern_ok);
 
   std::vector<double> lambda = options.lambda;
   if (lambda.empty()) {

@@ -62,6 +62,39 @@ int StagedProblem::add_block(std::string family, const sym::VectorX& z, const sy
   return static_cast<int>(blocks_.size()) - 1;
 }
 
+int StagedProblem::add_block(std::string family, const sym::Function& f) {
+  if (finalized_) throw std::logic_error("nlp::StagedProblem: add_block after finalize");
+  const std::string where =
+      "nlp::StagedProblem: block '" + family + "' (Function '" + f.name() + "'): ";
+  if (f.n_in() != 2) throw std::invalid_argument(where + "needs two inputs, z and p");
+  Stage s;
+  s.family = std::move(family);
+  s.from_function = true;
+  s.fun = f;
+  s.nz = f.nnz_in(0);
+  s.np = f.nnz_in(1);
+  for (int o = 0; o < f.n_out(); ++o) {
+    const sym::Sparsity& sp = f.sparsity_out(o);
+    if (f.name_out(o) == "cost") {
+      if (sp.rows() != 1 || sp.cols() != 1 || !sp.is_dense())
+        throw std::invalid_argument(where + "output 'cost' must be a dense 1x1");
+      s.has_cost = true;
+      s.cost_slot = o;
+    } else if (f.name_out(o) == "g") {
+      if (sp.cols() != 1 || !sp.is_dense())
+        throw std::invalid_argument(where + "output 'g' must be a dense column");
+      s.ng = sp.rows();
+      s.g_slot = o;
+    } else {
+      throw std::invalid_argument(where + "unexpected output '" + f.name_out(o) +
+                                  "' (only 'cost' and 'g')");
+    }
+  }
+  if (!s.has_cost && s.ng == 0) throw std::invalid_argument(where + "has neither cost nor rows");
+  blocks_.push_back(std::move(s));
+  return static_cast<int>(blocks_.size()) - 1;
+}
+
 int StagedProblem::add_instance(int block, std::vector<int> vars, std::vector<double> params,
                                 std::vector<double> g_lb, std::vector<double> g_ub) {
   if (finalized_) throw std::logic_error("nlp::StagedProblem: add_instance after finalize");
@@ -105,12 +138,25 @@ void StagedProblem::finalize() {
   std::size_t max_out = 1, max_work = 0;
   int max_z = 0;
   for (Stage& s : blocks_) {
+    if (s.from_function) {
+      finalize_function_block(s);
+      for (const sym::Function* f : {&s.grad, &s.jac, &s.hess}) {
+        if (f->n_out() == 0) continue;
+        max_out = std::max<std::size_t>(max_out, f->nnz_out(0));
+        max_work = std::max(max_work, f->n_work());
+      }
+      max_work = std::max(max_work, s.fun.n_work());
+      max_z = std::max(max_z, s.nz);
+      continue;
+    }
     std::vector<sym::Port> in{{"z", s.z}, {"p", s.p}};
     std::vector<sym::Port> out;
     int cost_out = -1, g_out = -1;
     if (s.has_cost) {
       s.cost = sym::Function(s.family + "_cost", in, {{"cost", s.cost_expr}});
       s.grad = s.cost.gradient(0, 0);
+      s.grad_col.resize(s.nz);
+      for (int i = 0; i < s.nz; ++i) s.grad_col[i] = i;
       cost_out = static_cast<int>(out.size());
       out.push_back({"cost", s.cost_expr});
     }
@@ -137,6 +183,8 @@ void StagedProblem::finalize() {
   std::unordered_map<std::uint64_t, int> jac_index, hess_index;
   jac_ = Pattern{n_con_, n_var_, {}, {}};
   hess_ = Pattern{n_var_, n_var_, {}, {}};
+  for (const Stage& s : blocks_)
+    if (s.from_function && !s.fun.has_hessian()) has_hessian_ = false;
   for (Instance& in : instances_) {
     const Stage& s = blocks_[in.block];
     for (std::size_t k = 0; k < s.jac_row.size(); ++k) {
@@ -148,7 +196,7 @@ void StagedProblem::finalize() {
       }
       in.jac_nz.push_back(it->second);
     }
-    for (std::size_t k = 0; k < s.hess_row.size(); ++k) {
+    for (std::size_t k = 0; has_hessian_ && k < s.hess_row.size(); ++k) {
       int r = in.vars[s.hess_row[k]], c = in.vars[s.hess_col[k]];
       if (r == c && s.hess_row[k] != s.hess_col[k]) in.hess_twice.push_back(static_cast<int>(k));
       if (r < c) std::swap(r, c);
@@ -164,6 +212,35 @@ void StagedProblem::finalize() {
   out_.assign(max_out, 0.0);
   work_.assign(std::max<std::size_t>(max_work, 1), 0.0);
   finalized_ = true;
+}
+
+void StagedProblem::finalize_function_block(Stage& s) {
+  const int cost_out = s.has_cost ? s.cost_slot : -1, g_out = s.ng > 0 ? s.g_slot : -1;
+  auto check = [&](const sym::Function& d, int rows, int cols, const char* what) {
+    const sym::Sparsity& sp = d.sparsity_out(0);
+    if (d.n_out() < 1 || sp.rows() != rows || sp.cols() != cols)
+      throw std::invalid_argument("nlp::StagedProblem: block '" + s.family + "': the " + what +
+                                  " of Function '" + s.fun.name() + "' has the wrong shape");
+  };
+  if (s.has_cost) {
+    s.cost = s.fun;
+    s.grad = s.fun.jacobian(cost_out, 0);
+    check(s.grad, 1, s.nz, "cost gradient");
+    s.grad_col = s.grad.sparsity_out(0).col_of_nz();
+  }
+  if (s.ng > 0) {
+    s.g = s.fun;
+    s.jac = s.fun.jacobian(g_out, 0);
+    check(s.jac, s.ng, s.nz, "Jacobian");
+    s.jac_row = s.jac.sparsity_out(0).row_of_nz();
+    s.jac_col = s.jac.sparsity_out(0).col_of_nz();
+  }
+  if (s.fun.has_hessian()) {
+    s.hess = s.fun.lagrangian_hessian({0}, cost_out, g_out);
+    check(s.hess, s.nz, s.nz, "Lagrangian Hessian");
+    s.hess_row = s.hess.sparsity_out(0).row_of_nz();
+    s.hess_col = s.hess.sparsity_out(0).col_of_nz();
+  }
 }
 
 void StagedProblem::check_finalized(const char* what) const {
@@ -226,7 +303,8 @@ bool StagedProblem::eval_f(std::span<const double> x, double& f) {
     if (!s.has_cost) continue;
     gather(in, x);
     const double* args[2] = {z_.data(), in.params.data()};
-    double* res[1] = {out_.data()};
+    double* res[2] = {nullptr, nullptr};
+    res[s.cost_slot] = out_.data();
     s.cost.eval(args, res, work_.data());
     f += out_[0];
   }
@@ -243,7 +321,7 @@ bool StagedProblem::eval_grad_f(std::span<const double> x, std::span<double> gra
     const double* args[2] = {z_.data(), in.params.data()};
     double* res[1] = {out_.data()};
     s.grad.eval(args, res, work_.data());
-    for (int i = 0; i < s.nz; ++i) grad[in.vars[i]] += out_[i];
+    for (std::size_t i = 0; i < s.grad_col.size(); ++i) grad[in.vars[s.grad_col[i]]] += out_[i];
   }
   return all_finite(grad);
 }
@@ -255,7 +333,8 @@ bool StagedProblem::eval_g(std::span<const double> x, std::span<double> g) {
     if (s.ng == 0) continue;
     gather(in, x);
     const double* args[2] = {z_.data(), in.params.data()};
-    double* res[1] = {g.data() + in.row0};
+    double* res[2] = {nullptr, nullptr};
+    res[s.g_slot] = g.data() + in.row0;
     s.g.eval(args, res, work_.data());
   }
   return all_finite(g);
@@ -279,6 +358,7 @@ bool StagedProblem::eval_jac_g(std::span<const double> x, std::span<double> valu
 bool StagedProblem::eval_hessian(std::span<const double> x, double sigma,
                                  std::span<const double> lambda, std::span<double> values) {
   check_finalized("eval_hessian");
+  if (!has_hessian_) return false;
   std::fill(values.begin(), values.end(), 0.0);
   for (const Instance& in : instances_) {
     const Stage& s = blocks_[in.block];

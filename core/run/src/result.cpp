@@ -93,7 +93,8 @@ json nlp_summary(nlp::StagedProblem& nlp) {
   return j;
 }
 
-json result_json(const Setup& setup, ocp::Discretization& disc, const nlp::Result& result) {
+json result_json(const Setup& setup, ocp::Discretization& disc, const nlp::Result& result,
+                 std::optional<double> setup_time) {
   json j;
   j["format"] = "belay-result/1";
   j["config"] = config::to_json(setup.config);
@@ -125,6 +126,7 @@ json result_json(const Setup& setup, ocp::Discretization& disc, const nlp::Resul
                 {"n_eval_g", st.n_eval_g},
                 {"n_eval_jac_g", st.n_eval_jac_g},
                 {"n_eval_hessian", st.n_eval_hessian}};
+  if (setup_time) j["stats"]["setup_time"] = *setup_time;
   j["nlp"] = nlp_summary(disc.nlp());
 
   const ocp::Trajectories t = disc.trajectories(result.solution.x);
@@ -161,9 +163,9 @@ json result_json(const Setup& setup, ocp::Discretization& disc, const nlp::Resul
 }
 
 void write_result(const std::filesystem::path& dir, const Setup& setup, ocp::Discretization& disc,
-                  const nlp::Result& result) {
+                  const nlp::Result& result, std::optional<double> setup_time) {
   std::filesystem::create_directories(dir);
-  const json j = result_json(setup, disc, result);
+  const json j = result_json(setup, disc, result, setup_time);
   {
     std::ofstream os(dir / "result.json");
     if (!os) throw std::runtime_error("cannot write " + (dir / "result.json").string());

@@ -113,6 +113,7 @@ std::string run_command(const std::string& cmd, int& status) {
 }  // namespace
 
 std::string Function::generate_c(const std::string& symbol) const {
+  impl_->need_symbolic("generate_c");
   const Impl& f = *impl_;
   const detail::Program& p = f.prog;
   std::ostringstream os;
@@ -204,6 +205,7 @@ bool Function::is_native() const {
 }
 
 Function Function::jit(const JitOptions& options) const {
+  impl_->need_symbolic("jit");
   const std::string symbol = "belay_fn";
   const std::string source = generate_c(symbol);
   const std::string flags = options.flags + " -ffp-contract=off -fPIC -shared";

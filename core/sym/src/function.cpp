@@ -154,6 +154,44 @@ Function::Function(std::string name, std::vector<Port> inputs, std::vector<Port>
   impl_ = std::move(impl);
 }
 
+Function::Function(std::string name, std::vector<NumericPort> inputs,
+                   std::vector<NumericPort> outputs, std::shared_ptr<const NumericFunction> impl) {
+  auto f = std::make_shared<Impl>();
+  f->name = std::move(name);
+  const std::string where = f->where();
+  if (!impl) throw std::invalid_argument(where + ": no numeric implementation");
+  // The port checks of the symbolic constructor, on placeholder expressions.
+  auto ports = [](std::vector<NumericPort>& in) {
+    std::vector<Port> p;
+    for (auto& n : in)
+      p.push_back({n.name, SparseExpr(n.sparsity, std::vector<Expr>(n.sparsity.nnz()))});
+    return p;
+  };
+  std::vector<Port> in = ports(inputs), out = ports(outputs);
+  check_port_names(where, "input", in);
+  check_port_names(where, "output", out);
+  for (auto& p : in) {
+    if (!p.value.sparsity.is_dense())
+      throw std::invalid_argument(where + ": input '" + p.name +
+                                  "' is sparse; inputs must be dense");
+    f->in_names.push_back(p.name);
+    f->in.push_back(std::move(p.value));
+  }
+  for (auto& p : out) {
+    f->out_names.push_back(p.name);
+    f->out.push_back(std::move(p.value));
+  }
+  f->numeric = std::move(impl);
+  impl_ = std::move(f);
+}
+
+bool Function::is_numeric() const {
+  return impl_->numeric != nullptr;
+}
+bool Function::has_hessian() const {
+  return !impl_->numeric || impl_->numeric->has_hessian();
+}
+
 const std::string& Function::name() const {
   return impl_->name;
 }
@@ -201,10 +239,12 @@ const Sparsity& Function::sparsity_out(int i) const {
   return impl_->out[i].sparsity;
 }
 const SparseExpr& Function::expr_in(int i) const {
+  impl_->need_symbolic("expr_in");
   check_index(impl_->where(), "input", i, n_in());
   return impl_->in[i];
 }
 const SparseExpr& Function::expr_out(int i) const {
+  impl_->need_symbolic("expr_out");
   check_index(impl_->where(), "output", i, n_out());
   return impl_->out[i];
 }
@@ -212,6 +252,7 @@ const SparseExpr& Function::expr_out(int i) const {
 Sparsity Function::jac_sparsity(int out, int in) const {
   check_index(impl_->where(), "output", out, n_out());
   check_index(impl_->where(), "input", in, n_in());
+  if (impl_->numeric) return impl_->numeric->jacobian(out, in).sparsity_out(0);
   std::vector<int> r, c;
   detail::dependency_pattern(impl_->out_nodes(out), impl_->in_nodes(in), r, c);
   return Sparsity::from_triplets(nnz_out(out), nnz_in(in), r, c);
@@ -219,7 +260,7 @@ Sparsity Function::jac_sparsity(int out, int in) const {
 
 // ---- evaluation ----
 std::size_t Function::n_work() const {
-  return impl_->prog.n_work;
+  return impl_->numeric ? impl_->numeric->n_work() : impl_->prog.n_work;
 }
 Function::Workspace Function::workspace() const {
   return Workspace{std::vector<double>(n_work(), 0.0)};
@@ -228,6 +269,8 @@ Function::Workspace Function::workspace() const {
 void Function::eval(const double* const* in, double* const* out, double* work) const noexcept {
   if (impl_->native) {
     impl_->native(in, out, work);
+  } else if (impl_->numeric) {
+    impl_->numeric->eval(in, out, work);
   } else {
     detail::run(impl_->prog, in, out, work);
   }
@@ -295,6 +338,7 @@ std::vector<Port> ports_of(const Function::Impl& f) {
 Function Function::jacobian(int out, int in) const {
   check_index(impl_->where(), "output", out, n_out());
   check_index(impl_->where(), "input", in, n_in());
+  if (impl_->numeric) return impl_->numeric->jacobian(out, in);
   SparseExpr j = sym::jacobian(impl_->out[out], impl_->in[in]);
   return Function("jac_" + impl_->name + "_" + impl_->out_names[out] + "_" + impl_->in_names[in],
                   ports_of(*impl_),
@@ -306,6 +350,7 @@ Function Function::jacobian(std::string_view out, std::string_view in) const {
 }
 
 Function Function::gradient(int out, int in) const {
+  impl_->need_symbolic("gradient (use jacobian)");
   check_index(impl_->where(), "output", out, n_out());
   check_index(impl_->where(), "input", in, n_in());
   const SparseExpr& f = impl_->out[out];
@@ -348,6 +393,7 @@ SparseExpr lower_hessian(const Expr& L, const std::vector<Node*>& x) {
 }  // namespace
 
 Function Function::hessian(int out, int in) const {
+  impl_->need_symbolic("hessian (use lagrangian_hessian)");
   check_index(impl_->where(), "output", out, n_out());
   check_index(impl_->where(), "input", in, n_in());
   const SparseExpr& f = impl_->out[out];
@@ -366,6 +412,14 @@ Function Function::lagrangian_hessian(const std::vector<int>& wrt, int objective
   const std::string where = impl_->where() + " lagrangian_hessian";
   if (wrt.empty())
     throw std::invalid_argument(where + ": no inputs to differentiate with respect to");
+  if (impl_->numeric) {
+    if (!impl_->numeric->has_hessian())
+      throw std::logic_error(where + ": this numeric Function provides first derivatives only");
+    for (int i : wrt) check_index(where, "input", i, n_in());
+    if (objective >= 0) check_index(where, "output", objective, n_out());
+    if (constraints >= 0) check_index(where, "output", constraints, n_out());
+    return impl_->numeric->lagrangian_hessian(wrt, objective, constraints);
+  }
   std::vector<Node*> x;
   for (int i : wrt) {
     check_index(where, "input", i, n_in());
@@ -418,6 +472,11 @@ std::string Function::dump(bool instructions) const {
   for (std::size_t i = 0; i < f.out.size(); ++i)
     os << "  output " << i << " " << f.out_names[i] << ": " << f.out[i].rows() << "x"
        << f.out[i].cols() << ", nnz " << f.out[i].nnz() << "\n";
+  if (f.numeric) {
+    os << "  numeric (" << (f.numeric->has_hessian() ? "with" : "without")
+       << " Lagrangian Hessian), work " << f.numeric->n_work() << " doubles\n";
+    return os.str();
+  }
   os << "  instructions " << f.prog.code.size() << " (operations " << f.prog.n_ops << "), work "
      << f.prog.n_work << " doubles (" << f.prog.consts.size() << " constants)\n";
   if (!instructions) return os.str();
@@ -457,6 +516,7 @@ std::string Function::dump(bool instructions) const {
 }
 
 std::vector<SparseExpr> Function::call(const std::vector<SparseExpr>& args) const {
+  impl_->need_symbolic("call");
   if (static_cast<int>(args.size()) != n_in())
     throw std::invalid_argument(impl_->where() + ": call with " + std::to_string(args.size()) +
                                 " arguments, " + std::to_string(n_in()) + " expected");

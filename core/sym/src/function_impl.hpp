@@ -2,6 +2,7 @@
 #pragma once
 
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -19,8 +20,16 @@ struct Function::Impl {
   using NativeFn = void (*)(const double* const*, double* const*, double*);
   NativeFn native = nullptr;
   std::shared_ptr<void> native_library;  // keeps the shared object loaded
+  // A numeric Function: in/out hold only the patterns (their nonzeros are placeholders).
+  std::shared_ptr<const NumericFunction> numeric;
 
   std::string where() const { return "sym::Function '" + name + "'"; }
+  // Throws for an operation that needs the expressions of a numeric Function.
+  void need_symbolic(const char* what) const {
+    if (numeric)
+      throw std::logic_error(where() + ": " + what +
+                             " needs expressions, and this Function is numeric");
+  }
   std::vector<detail::Node*> in_nodes(int i) const {
     std::vector<detail::Node*> v;
     for (const Expr& e : in[i].nonzeros) v.push_back(e.node());

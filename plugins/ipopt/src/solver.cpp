@@ -298,6 +298,16 @@ nlp::Result IpoptSolver::solve(nlp::Problem& problem, const nlp::Point* warm_sta
   }
   Ipopt::OptionsList& options = *app->Options();
   for (const auto& [name, value] : options_) detail::set(options, name, value, errors);
+  // A problem without a Hessian (a numeric integrator with first-order sensitivities only):
+  // Ipopt approximates it by limited-memory quasi-Newton updates.
+  if (!problem.has_hessian()) {
+    auto it = options_.find("hessian_approximation");
+    if (it == options_.end())
+      options.SetStringValue("hessian_approximation", "limited-memory");
+    else if (const auto* v = std::get_if<std::string>(&it->second); v && *v == "exact")
+      throw OptionError("hessian_approximation",
+                        "'exact' is impossible: this problem provides no Hessian");
+  }
   const bool warm_duals = warm_start && (!warm_start->lam_g.empty() || !warm_start->lam_x.empty());
   if (warm_duals && !options_.contains("warm_start_init_point"))
     options.SetStringValue("warm_start_init_point", "yes");

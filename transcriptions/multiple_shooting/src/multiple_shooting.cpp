@@ -6,6 +6,8 @@
 #include <string>
 #include <utility>
 
+#include "step_block.hpp"
+
 namespace belay::transcriptions {
 
 namespace {
@@ -100,6 +102,22 @@ class Builder {
     return Expr(0.0);
   }
 
+  // dt of the interval as an entry of a numeric step's input w, for a block whose z holds u (incl.
+  // dt) from u_off and the problem parameters from p_off.
+  detail::StepSource dt_source(int u_off, int p_off) const {
+    using From = detail::StepSource::From;
+    const double N = horizon_.intervals;
+    switch (horizon_.mode) {
+      case TimeMode::fixed:
+        return {From::constant, 0, 1.0, horizon_.T / N};
+      case TimeMode::free:
+        return {From::z, p_off + T_index_, 1.0 / N, 0.0};
+      case TimeMode::per_interval:
+        return {From::z, u_off + L_.nu_model, 1.0, 0.0};
+    }
+    return {};
+  }
+
   VectorX dynamics(const VectorX& x, const VectorX& u) const {
     VectorX f = model_.dynamics(x, u);
     if (f.size() != L_.nx)
@@ -165,13 +183,27 @@ class Builder {
     const VectorX um = u.head(L_.nu_model);
     const ocp::Ode f = [this](const VectorX& xa, const VectorX& ua) { return dynamics(xa, ua); };
     const std::optional<VectorX> own = model_.discrete_step(x, um, dt_expr(u, p));
-    const VectorX xe = own ? *own : integrator_.step(f, x, um, dt_expr(u, p));
-    if (xe.size() != L_.nx)
-      fail("integrator '" + integrator_.name() + "' returned " + std::to_string(xe.size()) +
-           " states for " + std::to_string(L_.nx));
-    const VectorX g = xe - xn;
-    const VectorX z = concat({&x, &u, &xn, &p});
-    const int block = nlp_->add_block("continuity", z, VectorX(0), nullptr, g);
+    int block = -1;
+    if (!own && integrator_.is_numeric()) {
+      // z = [x, u, x_next, p]; g = F(x, u_model, dt) - x_next.
+      detail::StepBlockSpec spec;
+      spec.step = integrator_.step_function(f, L_.nx, L_.nu_model);
+      spec.nz = 2 * L_.nx + L_.nu + L_.np;
+      for (int i = 0; i < L_.nx; ++i) spec.sources.push_back({detail::StepSource::From::z, i});
+      for (int i = 0; i < L_.nu_model; ++i)
+        spec.sources.push_back({detail::StepSource::From::z, L_.nx + i});
+      spec.sources.push_back(dt_source(L_.nx, 2 * L_.nx + L_.nu));
+      for (int i = 0; i < L_.nx; ++i) spec.next.push_back(L_.nx + L_.nu + i);
+      block = nlp_->add_block("continuity", detail::step_block("continuity", std::move(spec)));
+    } else {
+      const VectorX xe = own ? *own : integrator_.step(f, x, um, dt_expr(u, p));
+      if (xe.size() != L_.nx)
+        fail("integrator '" + integrator_.name() + "' returned " + std::to_string(xe.size()) +
+             " states for " + std::to_string(L_.nx));
+      const VectorX g = xe - xn;
+      const VectorX z = concat({&x, &u, &xn, &p});
+      block = nlp_->add_block("continuity", z, VectorX(0), nullptr, g);
+    }
     const std::vector<double> zeros(L_.nx, 0.0);
     for (int k = 0; k < L_.intervals; ++k) {
       std::vector<int> vars;
@@ -229,7 +261,9 @@ class Builder {
       if (out.has_cost || ng > 0)
         v.block = nlp_->add_block(term.family(), z, stage.params,
                                   out.has_cost ? &out.cost : nullptr, out.rows.g);
-      if (out.has_running_cost && with_controls) {
+      if (out.has_running_cost && with_controls && integrator_.is_numeric()) {
+        v.running_block = numeric_running_cost(term, out.running_cost, x, u, p, stage.params);
+      } else if (out.has_running_cost && with_controls) {
         // Augmented ODE [x' = f(x, u); q' = L(x, u)], L re-expressed on the integrator's stage
         // states.
         const Expr L = out.running_cost;
@@ -263,6 +297,40 @@ class Builder {
       fail(what + ": " + msg);
     }
     return v;
+  }
+
+  // A running cost L(x, u, p, s) through a numeric integrator: the step of the augmented ODE
+  // [x' = f(x, u); q' = L] with controls [u, p, s] (all constant over the interval), q(t_k) = 0,
+  // as a cost block over z = [x_k, u_k, p] with the term's stage parameters s as block parameters.
+  int numeric_running_cost(const ocp::Term& term, const Expr& L, const VectorX& x, const VectorX& u,
+                           const VectorX& p, const VectorX& s) {
+    const int nx = L_.nx, nu = L_.nu, np = L_.np, ns = static_cast<int>(s.size());
+    std::vector<Expr> from;
+    for (const VectorX* v : {&x, &u, &p, &s})
+      for (Eigen::Index i = 0; i < v->size(); ++i) from.push_back((*v)[i]);
+    const ocp::Ode aug = [&](const VectorX& xa, const VectorX& ua) {
+      const VectorX xs = xa.head(nx);
+      std::vector<Expr> to;
+      for (Eigen::Index i = 0; i < xs.size(); ++i) to.push_back(xs[i]);
+      for (Eigen::Index i = 0; i < ua.size(); ++i) to.push_back(ua[i]);
+      VectorX out_a(nx + 1);
+      out_a.head(nx) = dynamics(xs, ua.head(L_.nu_model));
+      out_a[nx] = sym::substitute({L}, from, to)[0];
+      return out_a;
+    };
+    using From = detail::StepSource::From;
+    detail::StepBlockSpec spec;
+    spec.step = integrator_.step_function(aug, nx + 1, nu + np + ns);
+    spec.nz = nx + nu + np;
+    spec.np = ns;
+    for (int i = 0; i < nx; ++i) spec.sources.push_back({From::z, i});
+    spec.sources.push_back({From::constant, 0});  // q(t_k) = 0
+    for (int i = 0; i < nu + np; ++i) spec.sources.push_back({From::z, nx + i});
+    for (int i = 0; i < ns; ++i) spec.sources.push_back({From::p, i});
+    spec.sources.push_back(dt_source(nx, nx + nu));
+    spec.row = nx;
+    return nlp_->add_block(term.family(),
+                           detail::step_block(term.family() + "_running", std::move(spec)));
   }
 
   void add_term(const ocp::Term& term) {

@@ -10,7 +10,7 @@
 // stands for (i, j) and (j, i), and both are compared. Nonzero finite differences where a pattern
 // has no entry are reported too ("not in pattern"). One variable is perturbed at a time, so the
 // memory is O(n + m + nnz) and the cost 2n evaluations of f and g (and of grad f and jac g for the
-// Hessian).
+// Hessian). The Hessian is not checked for a problem without one (Problem::has_hessian()).
 #pragma once
 
 #include <span>

@@ -11,6 +11,11 @@
 //
 // Evaluations return false if the value is not finite or cannot be computed
 // at x; a solver then treats the point as invalid (Ipopt shortens its step).
+//
+// A problem may have no Hessian (has_hessian() false, e.g. when a numeric
+// integrator gives first derivatives only): its hessian_pattern() is then
+// empty, eval_hessian() returns false, and a solver must approximate second
+// derivatives itself (Ipopt: hessian_approximation limited-memory).
 #pragma once
 
 #include <span>
@@ -54,6 +59,8 @@ class Problem {
   virtual bool eval_jac_g(std::span<const double> x, std::span<double> values) = 0;
   virtual bool eval_hessian(std::span<const double> x, double sigma, std::span<const double> lambda,
                             std::span<double> values) = 0;
+  // Whether eval_hessian() gives the exact Hessian of the Lagrangian (see above).
+  virtual bool has_hessian() const { return true; }
 
   // Optional structure, for logs and result files; empty if unknown.
   virtual std::vector<Block> variable_blocks() const { return {}; }

@@ -11,7 +11,13 @@
 // scatters the results. Sparsity is assembled from the stage patterns, with
 // Hessian entries shared by several instances summed into one nonzero.
 //
-// Evaluation does not allocate; buffers are sized by finalize().
+// A block may also be given as a ready sym::Function of (z, p), symbolic or
+// numeric (an integrator step with its sensitivities): its derivatives are
+// then the Function's own. If such a Function has no Lagrangian Hessian, the
+// whole problem has none (has_hessian() false, see problem.hpp).
+//
+// Evaluation does not allocate; buffers are sized by finalize(). (A numeric
+// block may allocate inside its own evaluation.)
 #pragma once
 
 #include <string>
@@ -38,6 +44,11 @@ class StagedProblem : public Problem {
   // breakdowns and constraint blocks (e.g. "continuity", "torque_limits").
   int add_block(std::string family, const sym::VectorX& z, const sym::VectorX& p,
                 const sym::Expr* cost, const sym::VectorX& g);
+  // A block as a Function: inputs (z, p), dense, of nz and np entries; outputs "cost" (1x1)
+  // and/or "g" (a dense column of the block's rows), nothing else. Derivatives used:
+  // jacobian(cost or g, z) and, if f.has_hessian(), lagrangian_hessian({z}, cost, g).
+  // Throws std::invalid_argument naming the family if the ports do not fit.
+  int add_block(std::string family, const sym::Function& f);
   // One use of a block: vars[i] is the global index of z[i]; params fill p;
   // g_lb/g_ub bound the block's rows (sizes must match). Returns the first
   // constraint row of this instance (-1 if the block has no rows).
@@ -70,6 +81,8 @@ class StagedProblem : public Problem {
   bool eval_jac_g(std::span<const double> x, std::span<double> values) override;
   bool eval_hessian(std::span<const double> x, double sigma, std::span<const double> lambda,
                     std::span<double> values) override;
+  // False if a Function block has no Lagrangian Hessian (known after finalize()).
+  bool has_hessian() const override { return has_hessian_; }
   std::vector<Block> variable_blocks() const override { return var_blocks_; }
   std::vector<Block> constraint_blocks() const override;
 
@@ -80,6 +93,11 @@ class StagedProblem : public Problem {
     bool has_cost = false;
     sym::Function cost, grad, g, jac, hess;  // compiled by finalize()
     sym::SparseExpr z, p, cost_expr, g_expr;
+    // A Function block: cost and g are this Function, evaluated with only one output.
+    sym::Function fun;
+    bool from_function = false;
+    int cost_slot = 0, g_slot = 0;        // output index of the cost and of g in cost / g
+    std::vector<int> grad_col;            // local z index of each nonzero of grad
     std::vector<int> jac_row, jac_col;    // local pattern of jac (rows of g, columns of z)
     std::vector<int> hess_row, hess_col;  // local lower-triangle pattern over z
   };
@@ -95,11 +113,13 @@ class StagedProblem : public Problem {
     std::vector<int> hess_twice;
   };
   void gather(const Instance& in, std::span<const double> x);
+  void finalize_function_block(Stage& s);
   void check_finalized(const char* what) const;
 
   int n_var_;
   int n_con_ = 0;
   bool finalized_ = false;
+  bool has_hessian_ = true;
   std::vector<double> x_lb_, x_ub_, x0_, g_lb_, g_ub_;
   std::vector<Block> var_blocks_;
   std::vector<Stage> blocks_;

@@ -33,6 +33,7 @@ class TimedProblem final : public Problem {
   void initial_guess(std::span<double> x0) const override { inner_.initial_guess(x0); }
   const Pattern& jacobian_pattern() const override { return inner_.jacobian_pattern(); }
   const Pattern& hessian_pattern() const override { return inner_.hessian_pattern(); }
+  bool has_hessian() const override { return inner_.has_hessian(); }
   std::vector<Block> variable_blocks() const override { return inner_.variable_blocks(); }
   std::vector<Block> constraint_blocks() const override { return inner_.constraint_blocks(); }
 

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
@@ -17,11 +18,13 @@ namespace belay::run {
 // NLP size and the breakdown of rows by term family.
 nlohmann::json nlp_summary(nlp::StagedProblem& nlp);
 
-nlohmann::json result_json(const Setup& setup, ocp::Discretization& disc,
-                           const nlp::Result& result);
+// setup_time (s: config, plugins, problem and transcription, measured by the caller) is written
+// as stats.setup_time when given, so that a benchmark can tell it from the solve.
+nlohmann::json result_json(const Setup& setup, ocp::Discretization& disc, const nlp::Result& result,
+                           std::optional<double> setup_time = std::nullopt);
 
 // Writes result.json, states.csv, controls.csv (and parameters in the JSON) into dir (created).
 void write_result(const std::filesystem::path& dir, const Setup& setup, ocp::Discretization& disc,
-                  const nlp::Result& result);
+                  const nlp::Result& result, std::optional<double> setup_time = std::nullopt);
 
 }  // namespace belay::run

@@ -17,6 +17,14 @@
 // the Lagrangian), so they can be differentiated again. Their sparse
 // outputs have exactly the structural pattern: an entry is present iff the
 // output entry depends on the input entry through the expression graph.
+//
+// Numeric Functions. A Function may instead wrap a numeric black box that
+// brings its own derivatives (an ODE integrator with sensitivities): see
+// NumericFunction below. It has ports, eval(), jacobian() and, if it says so,
+// lagrangian_hessian() like any Function, so code that only evaluates and
+// differentiates never cares which kind it holds. Operations that need the
+// expressions (expr_in/expr_out, call, generate_c, jit, gradient, hessian)
+// throw std::logic_error naming the Function.
 #pragma once
 
 #include <cstddef>
@@ -58,6 +66,36 @@ struct Port {
   SparseExpr value;
 };
 
+class Function;
+
+// The numeric implementation behind a numeric Function (see the top of this file). Implement
+// it, then wrap it: Function(name, inputs, outputs, std::make_shared<MyImpl>(...)).
+class NumericFunction {
+ public:
+  virtual ~NumericFunction() = default;
+  // Doubles of scratch memory eval() wants from the caller's work buffer.
+  virtual std::size_t n_work() const { return 0; }
+  // Function::eval's contract (null input: zeros; null output: skipped). It must not throw: on
+  // failure it writes NaN into the requested outputs, so that callers see a non-finite value.
+  // It may be called from several threads at once.
+  virtual void eval(const double* const* in, double* const* out, double* work) const noexcept = 0;
+  // d out / d in, a Function (of either kind) with the same inputs and one output, sparse
+  // numel(out) x numel(in); its pattern must contain every structural nonzero.
+  virtual Function jacobian(int out, int in) const = 0;
+  // Whether lagrangian_hessian() is provided (false: first derivatives only).
+  virtual bool has_hessian() const = 0;
+  // As Function::lagrangian_hessian (inputs, then "sigma" if objective >= 0, then "lambda" if
+  // constraints >= 0; output "hess_lag", lower triangle). Only called if has_hessian().
+  virtual Function lagrangian_hessian(const std::vector<int>& wrt, int objective,
+                                      int constraints) const = 0;
+};
+
+// A port of a numeric Function: a name and a pattern (inputs must be dense).
+struct NumericPort {
+  std::string name;
+  Sparsity sparsity;
+};
+
 class Function {
  public:
   // Per-evaluation scratch memory; one per thread.
@@ -71,6 +109,15 @@ class Function {
   // outputs depend on must be an input. Violations throw
   // std::invalid_argument naming the Function, the port and the symbol.
   Function(std::string name, std::vector<Port> inputs, std::vector<Port> outputs);
+  // A numeric Function (see NumericFunction); the same port checks apply. Throws
+  // std::invalid_argument if impl is null.
+  Function(std::string name, std::vector<NumericPort> inputs, std::vector<NumericPort> outputs,
+           std::shared_ptr<const NumericFunction> impl);
+  // True for a numeric Function.
+  bool is_numeric() const;
+  // Whether lagrangian_hessian() is available: always for symbolic Functions; for a numeric one,
+  // what its implementation says.
+  bool has_hessian() const;
 
   const std::string& name() const;
   int n_in() const;

@@ -28,6 +28,14 @@
 //                    A running cost L is integrated over interval k by the same integrator on
 //                    the augmented ODE [x' = f, q' = L], q(t_k) = 0, as a separate cost block
 //                    of the same family (nodes < N only).
+//   numeric          with a numeric integrator (Integrator::is_numeric(), e.g. CVODES) the
+//   integrators      continuity block and the integrated running costs are Functions built from
+//                    integrator->step_function() (F(x, u, h), which brings its own derivatives)
+//                    composed with the affine map from z to (x, u, h) (h: the constant T/N,
+//                    T/N with T a parameter, or the dt control); the running cost's ODE takes
+//                    [u, p, s] as its constant controls. Same blocks, rows and layout as above.
+//                    If the step has no Hessian, neither has the NLP (nlp::Problem::
+//                    has_hessian() false). A model's own discrete_step() still comes first.
 //                    Boxes set the bounds of the named variable (a state, a control, "dt" or a
 //                    parameter; a vector base name covers all its entries) at the term's nodes;
 //                    later terms override earlier ones. A control box has no effect at node N.
