@@ -19,10 +19,7 @@ namespace {
 
 plugin::Registry& registry() {
   static plugin::Registry r = [] {
-    plugin::SearchOptions o;
-    o.directories = {BELAY_TEST_PLUGIN_DIR};
-    o.use_environment = false;
-    o.use_default_directories = false;
+    const auto o = plugin::SearchOptions::only({BELAY_TEST_PLUGIN_DIR});
     return plugin::Registry(o);
   }();
   return r;

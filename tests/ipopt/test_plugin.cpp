@@ -11,10 +11,7 @@ using namespace belay;
 namespace {
 
 plugin::Registry registry() {
-  plugin::SearchOptions o;
-  o.directories = {IPOPT_PLUGIN_DIR};
-  o.use_environment = false;
-  o.use_default_directories = false;
+  const auto o = plugin::SearchOptions::only({IPOPT_PLUGIN_DIR});
   return plugin::Registry(o);
 }
 

@@ -46,10 +46,7 @@ void check_close(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
 
 const plugin::Registry& registry() {
   static const plugin::Registry r = [] {
-    plugin::SearchOptions o;
-    o.directories = {BELAY_TEST_PLUGIN_DIR};
-    o.use_environment = false;
-    o.use_default_directories = false;
+    const auto o = plugin::SearchOptions::only({BELAY_TEST_PLUGIN_DIR});
     return plugin::Registry(o);
   }();
   return r;

@@ -428,10 +428,7 @@ TEST_CASE("contact terms: bad options are config errors at the option",
 }
 
 TEST_CASE("rope_biped and the contact terms load as plugins", "[models][rope_biped][plugins]") {
-  plugin::SearchOptions o;
-  o.directories = {BELAY_TEST_PLUGIN_DIR};
-  o.use_environment = false;
-  o.use_default_directories = false;
+  const auto o = plugin::SearchOptions::only({BELAY_TEST_PLUGIN_DIR});
   const plugin::Registry registry(o);
   auto model = registry.create<ocp::Model>("model", "rope_biped");
   REQUIRE(model);
@@ -473,10 +470,7 @@ TEST_CASE("rope_biped: the rappelling NLP's derivatives equal finite differences
           "[models][rope_biped][derivatives]") {
   // The short jump of tests/cli/data/mini_jump.yaml (every contact term, the paper's boxes), at
   // random points near the initial guess: gradient, Jacobian and Lagrangian Hessian.
-  plugin::SearchOptions o;
-  o.directories = {BELAY_TEST_PLUGIN_DIR};
-  o.use_environment = false;
-  o.use_default_directories = false;
+  const auto o = plugin::SearchOptions::only({BELAY_TEST_PLUGIN_DIR});
   plugin::Registry registry(o);
   belay::run::Setup s = belay::run::load_setup(BELAY_TEST_MINI_JUMP, {}, registry);
   auto d = s.transcription->transcribe(*s.problem, s.integrator);
@@ -509,10 +503,7 @@ TEST_CASE("rope_biped: the regularized short jump converges and its replay holds
   // Ipopt's word is not taken: the saved result is rebuilt from result.json and every row is
   // evaluated again. The rope never pushes, the anchor stays put, stance feet stay on the wall
   // without slipping and inside the cone, flight feet carry no force, passive joints no torque.
-  plugin::SearchOptions o;
-  o.directories = {BELAY_TEST_PLUGIN_DIR};
-  o.use_environment = false;
-  o.use_default_directories = false;
+  const auto o = plugin::SearchOptions::only({BELAY_TEST_PLUGIN_DIR});
   plugin::Registry registry(o);
   belay::run::Setup s = belay::run::load_setup(BELAY_TEST_MINI_JUMP_REGULARIZED, {}, registry);
   auto d = s.transcription->transcribe(*s.problem, s.integrator);

@@ -22,10 +22,7 @@ namespace {
 // message live there) must be caught before the registry unloads that library.
 plugin::Registry& registry() {
   static plugin::Registry r = [] {
-    plugin::SearchOptions o;
-    o.directories = {BELAY_TEST_PLUGIN_DIR};
-    o.use_environment = false;
-    o.use_default_directories = false;
+    const auto o = plugin::SearchOptions::only({BELAY_TEST_PLUGIN_DIR});
     return plugin::Registry(o);
   }();
   return r;

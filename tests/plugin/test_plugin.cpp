@@ -25,11 +25,8 @@ const fs::path dir_b = BELAY_TEST_PLUGIN_DIR_B;
 
 /// A registry that sees only directory A (and B if asked), never the environment or defaults.
 plugin::Registry registry_a(bool with_b = false) {
-  plugin::SearchOptions o;
-  o.directories = {dir_a};
+  auto o = plugin::SearchOptions::only({dir_a});
   if (with_b) o.directories.push_back(dir_b);
-  o.use_environment = false;
-  o.use_default_directories = false;
   return plugin::Registry(o);
 }
 
@@ -185,6 +182,17 @@ TEST_CASE("plugins are created with validated options", "[plugin]") {
   }
 }
 
+TEST_CASE("SearchOptions::only searches exactly the given directories", "[plugin]") {
+  const auto o = plugin::SearchOptions::only({dir_a, dir_b});
+  CHECK(o.directories == std::vector<std::filesystem::path>{dir_a, dir_b});
+  CHECK_FALSE(o.use_environment);
+  CHECK_FALSE(o.use_default_directories);
+  REQUIRE(setenv("BELAY_PLUGIN_PATH", "/nonexistent/belay/plugins", 1) == 0);
+  const plugin::Registry registry(o);
+  unsetenv("BELAY_PLUGIN_PATH");
+  CHECK(registry.search_path() == o.directories);
+}
+
 TEST_CASE("BELAY_PLUGIN_PATH adds directories to the search path", "[plugin]") {
   const std::string value = "/nonexistent/belay/plugins:" + dir_b.string();
   REQUIRE(setenv("BELAY_PLUGIN_PATH", value.c_str(), 1) == 0);
@@ -265,10 +273,7 @@ TEST_CASE("the first provider of a kind and name wins; rescan finds new librarie
   fs::copy_file(dir_a / "libbelay_test_hello.so", extra / "libbelay_test_hello_copy.so",
                 fs::copy_options::overwrite_existing);
   {
-    plugin::SearchOptions o;
-    o.directories = {dir_a, extra};
-    o.use_environment = false;
-    o.use_default_directories = false;
+    const auto o = plugin::SearchOptions::only({dir_a, extra});
     plugin::Registry registry(o);
     CHECK(registry.find("greeter", "hello").path == dir_a / "libbelay_test_hello.so");
     bool shadowed = false;
@@ -302,10 +307,7 @@ TEST_CASE("stripped plugins (no static symbol table) are found too", "[plugin]")
   if (std::system(cmd.c_str()) != 0) {
     WARN("strip is not available; skipped");
   } else {
-    plugin::SearchOptions o;
-    o.directories = {extra};
-    o.use_environment = false;
-    o.use_default_directories = false;
+    const auto o = plugin::SearchOptions::only({extra});
     const plugin::Registry registry(o);
     REQUIRE(registry.try_find("greeter", "hello") != nullptr);
     CHECK(registry.create<Greeter>("hello")->greet("strip") == "Hello, strip!");

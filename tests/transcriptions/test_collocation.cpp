@@ -525,10 +525,7 @@ TEST_CASE("collocation: bounds, guesses, boxes on mesh nodes, trajectories", "[c
 namespace {
 
 plugin::Registry build_tree_registry() {
-  plugin::SearchOptions o;
-  o.directories = {BELAY_TEST_PLUGIN_DIR};
-  o.use_environment = false;
-  o.use_default_directories = false;
+  const auto o = plugin::SearchOptions::only({BELAY_TEST_PLUGIN_DIR});
   return plugin::Registry(o);
 }
 

@@ -131,10 +131,7 @@ CvodesOptions tight() {
 }
 
 plugin::Registry build_tree_registry() {
-  plugin::SearchOptions o;
-  o.directories = {BELAY_TEST_PLUGIN_DIR};
-  o.use_environment = false;
-  o.use_default_directories = false;
+  const auto o = plugin::SearchOptions::only({BELAY_TEST_PLUGIN_DIR});
   return plugin::Registry(o);
 }
 

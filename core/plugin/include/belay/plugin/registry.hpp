@@ -53,6 +53,12 @@ struct SearchOptions {
   /// Then the default directories: the build tree's plugin directory (<build>/lib/belay/plugins),
   /// <dir of libbelay_plugin>/belay/plugins and the install prefix's lib/belay/plugins.
   bool use_default_directories = true;
+
+  /// Exactly these directories: no environment variable, no default directories (tests,
+  /// sandboxes, an application that ships its plugins).
+  static SearchOptions only(std::vector<std::filesystem::path> dirs) {
+    return {std::move(dirs), false, false};
+  }
 };
 
 /// Finds plugins: every lib*.so in the search directories that exports `belay_plugin_record`
