@@ -1,9 +1,9 @@
 #include "report.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <fstream>
 #include <map>
-#include <regex>
 #include <sstream>
 #include <stdexcept>
 
@@ -52,18 +52,25 @@ std::optional<T> number(const json& j, const char* key) {
 // The size line `belay solve` prints before solving, for runs that end without a result.
 void sizes_from_log(const fs::path& log, Record& r) {
   std::ifstream is(log);
-  static const std::regex line(
-      R"(belay: (\d+) variables, (\d+) constraints(?:, (\d+) Jacobian and (\d+) Hessian nonzeros, setup ([0-9.]+) s)?)");
+  // Parsed with sscanf, not std::regex: GCC 12 reports false maybe-uninitialized warnings inside
+  // <regex> in sanitizer builds.
   std::string s;
   for (int n = 0; n < 200 && std::getline(is, s); ++n) {
-    std::smatch m;
-    if (!std::regex_search(s, m, line)) continue;
-    r.variables = std::stoll(m[1]);
-    r.constraints = std::stoll(m[2]);
-    if (m[3].matched) {
-      r.jacobian_nonzeros = std::stoll(m[3]);
-      r.hessian_nonzeros = std::stoll(m[4]);
-      r.setup_time = std::stod(m[5]);
+    const auto at = s.find("belay: ");
+    if (at == std::string::npos) continue;
+    long long variables = 0, constraints = 0, jac = 0, hess = 0;
+    double setup = 0;
+    const int got = std::sscanf(s.c_str() + at,
+                                "belay: %lld variables, %lld constraints, %lld Jacobian and %lld "
+                                "Hessian nonzeros, setup %lf s",
+                                &variables, &constraints, &jac, &hess, &setup);
+    if (got < 2) continue;
+    r.variables = variables;
+    r.constraints = constraints;
+    if (got == 5) {
+      r.jacobian_nonzeros = jac;
+      r.hessian_nonzeros = hess;
+      r.setup_time = setup;
     }
     return;
   }
