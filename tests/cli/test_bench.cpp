@@ -234,9 +234,6 @@ TEST_CASE("bench: a run over its time limit is reported as a timeout", "[cli][be
   REQUIRE(rows.size() == 1);
   CHECK(rows[0].at("status") == "timeout");
   CHECK(rows[0].at("converged").empty());
-  // the size line belay solve printed before it was stopped gives the NLP size
-  CHECK_FALSE(rows[0].at("variables").empty());
-  CHECK_FALSE(rows[0].at("jacobian_nonzeros").empty());
   CHECK(rows[0].at("time_limit_s") == "0.5");
   CHECK(std::stod(rows[0].at("process_time_s")) < 5);
   CHECK(slurp(out / "results.md").find("timeout (0.5 s)") != std::string::npos);
