@@ -14,6 +14,7 @@ struct ReplayArgs {
   std::string file;
   double tol = 1e-6;
   bool json = false;
+  std::string against;  // a config whose constraints to evaluate instead of the result's own
 };
 }  // namespace
 
@@ -26,6 +27,10 @@ Command add_replay(CLI::App& app) {
   cmd->add_option("result", a->file, "A result.json written by belay solve")->required();
   cmd->add_option("--tol", a->tol, "Largest violation accepted")->capture_default_str();
   cmd->add_flag("--json", a->json, "Print the report as JSON");
+  cmd->add_option(
+      "--against", a->against,
+      "Evaluate the constraints of this config instead (e.g. the paper formulation, for "
+      "a result of an improved option); its NLP must have the result's variables");
   return [a] {
     std::ifstream is(a->file);
     if (!is) throw std::invalid_argument(a->file + ": cannot open the file");
@@ -38,9 +43,10 @@ Command add_replay(CLI::App& app) {
     plugin::Registry registry;
     run::Setup s;
     try {
-      s = run::setup_from_result(result, registry);
+      s = a->against.empty() ? run::setup_from_result(result, registry)
+                             : run::load_setup(a->against, {}, registry);
     } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(a->file + ": " + e.what());
+      throw std::invalid_argument((a->against.empty() ? a->file : a->against) + ": " + e.what());
     }
     auto disc = s.transcription->transcribe(*s.problem, s.integrator);
     std::vector<double> z;
@@ -52,8 +58,14 @@ Command add_replay(CLI::App& app) {
         v.push_back(x.is_number() ? x.get<double>() : std::numeric_limits<double>::quiet_NaN());
       return v;
     };
+    if (!a->against.empty() && z.size() != static_cast<std::size_t>(disc->nlp().n_var()))
+      throw std::invalid_argument(
+          fmt::format("{}: its NLP has {} variables, the result {} has {}: not the same model, "
+                      "horizon and schedule",
+                      a->against, disc->nlp().n_var(), a->file, z.size()));
     std::vector<double> lg, lx;
-    if (result.contains("multipliers")) {
+    // The result's multipliers belong to its own rows: no stationarity against another config.
+    if (a->against.empty() && result.contains("multipliers")) {
       lg = numbers(result["multipliers"].value("constraints", nlohmann::json::array()));
       lx = numbers(result["multipliers"].value("bounds", nlohmann::json::array()));
     }
@@ -61,8 +73,9 @@ Command add_replay(CLI::App& app) {
     if (a->json) {
       std::cout << run::to_json(r, a->tol).dump(1) << "\n";
     } else {
-      std::cout << fmt::format("{}: solver said {}; replayed at tolerance {:g}\n", a->file,
-                               result.value("status", std::string("?")), a->tol);
+      std::cout << fmt::format("{}: solver said {}; replayed at tolerance {:g}{}\n", a->file,
+                               result.value("status", std::string("?")), a->tol,
+                               a->against.empty() ? "" : " against " + a->against);
       std::cout << fmt::format("  {:<28} {:>6} {:>12}\n", "family", "rows", "violation");
       for (const auto& f : r.families)
         std::cout << fmt::format("  {:<28} {:>6} {:>12.3e} {}\n", f.family, f.rows, f.max_violation,

@@ -1,6 +1,8 @@
 #include <chrono>
+#include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -15,6 +17,8 @@ struct SolveArgs {
   std::string file;
   std::vector<std::string> sets;
   std::string out = "out";
+  std::string warm;  // a result.json to start from
+  bool warm_duals = false;
 };
 }  // namespace
 
@@ -25,6 +29,11 @@ Command add_solve(CLI::App& app) {
   cmd->add_option("problem", a->file, "Problem config (YAML)")->required();
   cmd->add_option("--set", a->sets, "Override a config value: key.path=value")->take_all();
   cmd->add_option("-o,--output", a->out, "Output directory")->capture_default_str();
+  cmd->add_option("--warm-start", a->warm,
+                  "Start from a saved result.json (its decision vector) instead of the config's "
+                  "guess, e.g. the solution of a relaxed problem with the same horizon");
+  cmd->add_flag("--warm-duals", a->warm_duals,
+                "With --warm-start, also its multipliers (the problem must have the same rows)");
   return [a] {
     const auto start = std::chrono::steady_clock::now();
     plugin::Registry registry;
@@ -41,7 +50,21 @@ Command add_solve(CLI::App& app) {
         nlp.n_var(), nlp.n_con(), nlp.jacobian_pattern().nnz(), nlp.hessian_pattern().nnz(),
         setup_time);
     std::cout.flush();
-    nlp::Result r = s.solver->solve(nlp);
+    std::optional<nlp::Point> warm;
+    if (!a->warm.empty()) {
+      std::ifstream is(a->warm);
+      if (!is) throw std::invalid_argument(a->warm + ": cannot open the file");
+      try {
+        warm = run::warm_start_from(nlohmann::json::parse(is), nlp, a->warm_duals);
+      } catch (const std::exception& e) {  // not JSON, or not this problem's sizes
+        throw std::invalid_argument(a->warm + ": " + e.what());
+      }
+      std::cout << fmt::format("belay: warm start from {}{}\n", a->warm,
+                               a->warm_duals ? " (with its multipliers)" : "");
+    } else if (a->warm_duals) {
+      throw std::invalid_argument("--warm-duals needs --warm-start");
+    }
+    nlp::Result r = s.solver->solve(nlp, warm ? &*warm : nullptr);
     run::write_result(a->out, s, *disc, r, setup_time);
     std::cout << fmt::format(
         "belay: {} after {} iterations, objective {:.10g}, violation {:.3g}, {:.3f} s ({:.3f} s in "

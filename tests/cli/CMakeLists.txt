@@ -113,9 +113,41 @@ belay_cli_test(rappelling-step-paper-weights 0 ARGS check ${rappelling}/step_pap
   MATCH "variables +4399" "constraints +5044")
 belay_cli_test(rappelling-gap-paper-weights 0 ARGS check ${rappelling}/gap_paper_weights.yaml
   MATCH "variables +4104" "constraints +4734")
+foreach(scenario jump step gap climb)
+  belay_cli_test(rappelling-${scenario}-improved 0 ARGS check ${rappelling}/${scenario}_improved.yaml
+    MATCH "${scenario}_improved.yaml: ok")
+endforeach()
+belay_cli_test(rappelling-gap-relaxed 0 ARGS check ${rappelling}/gap_relaxed.yaml
+  MATCH "gap_relaxed.yaml: ok" "constraints +4533" "contact_surface +8 rows")
+belay_cli_test(rappelling-jump-improved-size 0 ARGS check ${rappelling}/jump_improved.yaml
+  MATCH "variables +5874" "constraints +6367 \\(5084 equalities, 1283 inequalities\\)"
+  "contact_surface +8 rows")
 belay_cli_test(rappelling-dt-per-action 0 ARGS check ${rappelling}/jump.yaml
   --set horizon.dt_per_action=true MATCH "constraints +6576" "dt_per_action +90 rows")
 belay_cli_test(replay-not-a-result 2 ARGS replay plot_no_format.json MATCH "not a belay result")
+# belay replay --against: another config's rows at a saved result (here its own config again,
+# then one with another horizon, which must be refused).
+belay_cli_test(replay-against-solve 0 ARGS solve good.yaml -o ${CMAKE_CURRENT_BINARY_DIR}/against
+  MATCH "Solve_Succeeded")
+belay_cli_test(replay-against-same 0 ARGS replay ${CMAKE_CURRENT_BINARY_DIR}/against/result.json
+  --against good.yaml MATCH "against good.yaml" "every constraint holds")
+belay_cli_test(replay-against-other-size 2 ARGS replay ${CMAKE_CURRENT_BINARY_DIR}/against/result.json
+  --against good_30.yaml MATCH "good_30.yaml: its NLP has 154 variables, the result .*result.json has 104")
+# belay solve --warm-start: from that solution the same problem takes a few iterations; with
+# its multipliers too; a result of another size is refused.
+belay_cli_test(warm-start 0 ARGS solve good.yaml --warm-start ${CMAKE_CURRENT_BINARY_DIR}/against/result.json
+  -o ${CMAKE_CURRENT_BINARY_DIR}/warm MATCH "warm start from .*result.json" "Solve_Succeeded after [0-5] iterations")
+belay_cli_test(warm-start-duals 0 ARGS solve good.yaml --warm-start ${CMAKE_CURRENT_BINARY_DIR}/against/result.json
+  --warm-duals -o ${CMAKE_CURRENT_BINARY_DIR}/warm_duals MATCH "with its multipliers" "Solve_Succeeded after [0-5] iterations")
+belay_cli_test(warm-start-other-size 2 ARGS solve good_30.yaml --warm-start ${CMAKE_CURRENT_BINARY_DIR}/against/result.json
+  -o ${CMAKE_CURRENT_BINARY_DIR}/warm_bad MATCH "result.json: the result has 104 variables, the problem 154 variables")
+belay_cli_test(warm-start-not-json 2 ARGS solve good.yaml --warm-start bad_syntax.yaml
+  -o ${CMAKE_CURRENT_BINARY_DIR}/warm_bad MATCH "bad_syntax.yaml: .*parse")
+belay_cli_test(warm-duals-alone 2 ARGS solve good.yaml --warm-duals
+  -o ${CMAKE_CURRENT_BINARY_DIR}/warm_bad MATCH "--warm-duals needs --warm-start")
+set_tests_properties(cli:replay-against-solve PROPERTIES FIXTURES_SETUP replay_against)
+set_tests_properties(cli:replay-against-same cli:replay-against-other-size cli:warm-start
+  cli:warm-start-duals cli:warm-start-other-size PROPERTIES FIXTURES_REQUIRED replay_against)
 belay_cli_test(replay-missing 2 ARGS replay no_such_result.json MATCH "no_such_result.json: cannot open")
 
 # belay bench (apps/belay/bench): the runner and the --set text of sweep values directly (their

@@ -21,5 +21,6 @@ if(TARGET models_rope_biped)
     BELAY_TEST_PLUGIN_DIR="${BELAY_PLUGIN_BUILD_DIR}"
     BELAY_TEST_URDF="${PROJECT_SOURCE_DIR}/models/rope_biped/urdf/rope_biped.urdf"
     BELAY_TEST_MINI_JUMP="${PROJECT_SOURCE_DIR}/tests/cli/data/mini_jump.yaml"
-    BELAY_TEST_MINI_JUMP_REGULARIZED="${PROJECT_SOURCE_DIR}/tests/cli/data/mini_jump_regularized.yaml")
+    BELAY_TEST_MINI_JUMP_REGULARIZED="${PROJECT_SOURCE_DIR}/tests/cli/data/mini_jump_regularized.yaml"
+    BELAY_TEST_MINI_JUMP_IMPROVED="${PROJECT_SOURCE_DIR}/tests/cli/data/mini_jump_improved.yaml")
 endif()

@@ -351,7 +351,24 @@ TEST_CASE("contact terms: rows, bounds and values", "[models][rope_biped][terms]
   REQUIRE(out.rows.g.size() == 3);
   x[17 + 2] = 0.7;  // base moving up: the foot moves up too
   CHECK(rows_at(out, s, x, u)[2] == Approx(0.7));
-  x[17 + 2] = 0;
+  // Components: 2 tangential rows (orthonormal, in the plane of the normal) or 1 normal row.
+  models::NoSlip tangential(options("point: left_foot\ncomponents: tangential\nnormal: [2, 0, 0]",
+                                    models::NoSlip::schema()));
+  models::NoSlip normal(
+      options("point: left_foot\ncomponents: normal\nnormal: [2, 0, 0]", models::NoSlip::schema()));
+  REQUIRE(tangential.build(s).rows.g.size() == 2);
+  REQUIRE(normal.build(s).rows.g.size() == 1);
+  CHECK(tangential.build(s).rows.upper == std::vector<double>(2, 0.0));
+  x.segment(17, 3) << 0.3, -0.4, 0.7;  // base translating: the foot has the same velocity
+  const Eigen::VectorXd full = rows_at(out, s, x, u);
+  const Eigen::VectorXd t = rows_at(tangential.build(s), s, x, u);
+  CHECK(rows_at(normal.build(s), s, x, u)[0] == Approx(full[0]));  // along the unit normal
+  CHECK(t.norm() == Approx(full.tail<2>().norm()));                // the rest, in any basis
+  x[17] = 0;  // moving along the normal only: no tangential rows are violated
+  CHECK(rows_at(tangential.build(s), s, x, u).norm() > 0.5);
+  x.segment(17, 3) << 0.3, 0, 0;
+  CHECK(rows_at(tangential.build(s), s, x, u).norm() < 1e-12);
+  x.segment(17, 3).setZero();
 
   models::FrictionCone fc(options("contact: left\nmu: 1.0", models::FrictionCone::schema()));
   out = fc.build(s);
@@ -410,6 +427,15 @@ TEST_CASE("contact terms: bad options are config errors at the option",
         options("contact: left\nmu: 1\ntangent: [1, 0, 0]", models::FrictionCone::schema()));
   });
   CHECK(e.key() == "terms[0].options.tangent");
+  e = error_of([] {
+    models::NoSlip t(options("point: left_foot\ncomponents: normal\nnormal: [0, 0, 0]",
+                             models::NoSlip::schema()));
+  });
+  CHECK(e.key() == "terms[0].options.normal");
+  e = error_of([] {
+    models::NoSlip t(options("point: left_foot\ncomponents: sideways", models::NoSlip::schema()));
+  });
+  CHECK(e.key() == "terms[0].options.components");
   // Another model: the term says which models it needs.
   const ocp::VariableSet none;
   ocp::Stage other = fx.stage();
@@ -498,29 +524,37 @@ TEST_CASE("rope_biped: the rappelling NLP's derivatives equal finite differences
   }
 }
 
-TEST_CASE("rope_biped: the regularized short jump converges and its replay holds",
-          "[models][rope_biped][solve]") {
-  // Ipopt's word is not taken: the saved result is rebuilt from result.json and every row is
-  // evaluated again. The rope never pushes, the anchor stays put, stance feet stay on the wall
-  // without slipping and inside the cone, flight feet carry no force, passive joints no torque.
-  const auto o = plugin::SearchOptions::only({BELAY_TEST_PLUGIN_DIR});
-  plugin::Registry registry(o);
-  belay::run::Setup s = belay::run::load_setup(BELAY_TEST_MINI_JUMP_REGULARIZED, {}, registry);
+namespace {
+// The largest violation per family of `config`'s rows at a saved result's decision vector.
+std::map<std::string, double> replayed(const nlohmann::json& result, plugin::Registry& registry,
+                                       const char* config = nullptr, double* bounds = nullptr) {
+  belay::run::Setup s = config ? belay::run::load_setup(config, {}, registry)
+                               : belay::run::setup_from_result(result, registry);
+  auto d = s.transcription->transcribe(*s.problem, s.integrator);
+  const auto z = result["decision_vector"].get<std::vector<double>>();
+  const belay::run::ReplayReport rep = belay::run::replay(d->nlp(), z);
+  std::map<std::string, double> worst;
+  for (const auto& f : rep.families) worst[f.family] = f.max_violation;
+  if (bounds) *bounds = rep.bound_violation;
+  return worst;
+}
+
+// Solves a short-jump config, writes its result.json and reads it back.
+nlohmann::json solve_short_jump(const char* config, plugin::Registry& registry, const char* dir) {
+  belay::run::Setup s = belay::run::load_setup(config, {}, registry);
   auto d = s.transcription->transcribe(*s.problem, s.integrator);
   const belay::nlp::Result r = s.solver->solve(d->nlp());
   INFO(r.stats.status << " after " << r.stats.iterations << " iterations");
   REQUIRE(r.stats.success);
-  const auto out = std::filesystem::temp_directory_path() / "belay_test_mini_jump";
+  const auto out = std::filesystem::temp_directory_path() / dir;
   belay::run::write_result(out, s, *d, r);
   std::ifstream is(out / "result.json");
-  const auto result = nlohmann::json::parse(is);
+  return nlohmann::json::parse(is);
+}
 
-  belay::run::Setup again = belay::run::setup_from_result(result, registry);
-  auto d2 = again.transcription->transcribe(*again.problem, again.integrator);
-  const auto z = result["decision_vector"].get<std::vector<double>>();
-  const belay::run::ReplayReport rep = belay::run::replay(d2->nlp(), z);
-  std::map<std::string, double> worst;
-  for (const auto& f : rep.families) worst[f.family] = f.max_violation;
+// What the issue asks a replay to show, on the saved result's rows.
+void check_replay_holds(const std::map<std::string, double>& worst_in, double bounds) {
+  auto worst = worst_in;
   for (const char* f : {"rope_pull_only", "anchor", "contact_surface", "no_slip", "friction_cone",
                         "flight", "torque_bounds"}) {
     INFO(f);
@@ -529,8 +563,46 @@ TEST_CASE("rope_biped: the regularized short jump converges and its replay holds
   }
   CHECK(worst["underactuation"] <= 1e-5);
   CHECK(worst["continuity"] <= 1e-5);
-  CHECK(rep.bound_violation <= 1e-8);
-  // The rope's own torque, from the saved quantities: it pulls (tau_rope <= 0) at every interval.
+  CHECK(bounds <= 1e-8);
+}
+
+// The rope's own torque, from the saved quantities: it pulls (tau_rope <= 0) at every interval.
+void check_rope_pulls(const nlohmann::json& result) {
   const auto& tau = result["quantities"]["tau"];
   for (std::size_t k = 0; k + 1 < tau.size(); ++k) CHECK(tau[k][15].get<double>() <= 1e-6);
+}
+}  // namespace
+
+TEST_CASE("rope_biped: the regularized short jump converges and its replay holds",
+          "[models][rope_biped][solve]") {
+  // Ipopt's word is not taken: the saved result is rebuilt from result.json and every row is
+  // evaluated again. The rope never pushes, the anchor stays put, stance feet stay on the wall
+  // without slipping and inside the cone, flight feet carry no force, passive joints no torque.
+  const auto o = plugin::SearchOptions::only({BELAY_TEST_PLUGIN_DIR});
+  plugin::Registry registry(o);
+  const auto result =
+      solve_short_jump(BELAY_TEST_MINI_JUMP_REGULARIZED, registry, "belay_test_mini_jump");
+  double bounds = 0;
+  check_replay_holds(replayed(result, registry, nullptr, &bounds), bounds);
+  check_rope_pulls(result);
+}
+
+TEST_CASE("rope_biped: the short jump without redundant stance rows converges, no regularization",
+          "[models][rope_biped][solve]") {
+  // jump_improved.yaml's change on the short jump: the plane row at touch-down only. The
+  // unchanged formulation (mini_jump.yaml) does not converge in 1000 iterations; this one does,
+  // with the same cost. Its replay holds on its own rows, and on mini_jump.yaml's — the paper's —
+  // too: there the stance feet are within 1 mm of the wall at every stance node.
+  const auto o = plugin::SearchOptions::only({BELAY_TEST_PLUGIN_DIR});
+  plugin::Registry registry(o);
+  const auto result =
+      solve_short_jump(BELAY_TEST_MINI_JUMP_IMPROVED, registry, "belay_test_mini_jump_improved");
+  double bounds = 0;
+  check_replay_holds(replayed(result, registry, nullptr, &bounds), bounds);
+  check_rope_pulls(result);
+  auto paper = replayed(result, registry, BELAY_TEST_MINI_JUMP);
+  CHECK(paper["contact_surface"] > 0);  // not imposed between touch-downs: the feet may drift
+  CHECK(paper["contact_surface"] <= 1e-3);
+  paper["contact_surface"] = 0;  // checked above, to 1 mm
+  check_replay_holds(paper, 0);
 }

@@ -45,12 +45,34 @@ TEST_CASE("placement: the forms of 'at'", "[options]") {
   CHECK(k.first == 4);
   CHECK(k.last == 4);
   CHECK(r.resolve(10, {}) == std::vector<int>{2, 3, 4, 5, 6, 7, 8});
-  for (const auto* text :
-       {"all", "initial", "final", "intervals", "action:a", "action:a:no_final"}) {
+  for (const auto* text : {"all", "initial", "final", "intervals", "action:a", "action:a:no_final",
+                           "action:a,b:first", "action:a:no_final:first:no_initial"}) {
     Placement p = at(std::string("at: \"") + text + "\"");
     CHECK(ocp::placement_text(p) == text);
   }
   CHECK(ocp::placement_text(r) == "[2, -3]");
+}
+
+TEST_CASE("placement: the modifiers of an action placement", "[options]") {
+  // Nodes 0-2 a, 3-4 b, 5-7 a, 8-9 b; the final node 10 ends the last span, b.
+  ocp::Schedule schedule;
+  for (const auto& [action, n] : {std::pair{"a", 3}, {"b", 2}, {"a", 3}, {"b", 2}})
+    schedule.append(action, n);
+  CHECK(at("at: action:a").resolve(10, schedule) == std::vector<int>{0, 1, 2, 5, 6, 7});
+  const Placement first = at("at: \"action:a:first\"");
+  CHECK(first.first_of_run);
+  CHECK(first.resolve(10, schedule) == std::vector<int>{0, 5});
+  CHECK(at("at: \"action:a:first:no_initial\"").resolve(10, schedule) == std::vector<int>{5});
+  CHECK(at("at: \"action:a:no_initial\"").resolve(10, schedule) == std::vector<int>{1, 2, 5, 6, 7});
+  // The runs of a union: a and b together are one run from node 0 to the final node.
+  CHECK(at("at: \"action:a,b:first\"").resolve(10, schedule) == std::vector<int>{0});
+  CHECK(at("at: \"action:b:no_final:first\"").resolve(10, schedule) == std::vector<int>{3, 8});
+  CHECK(at("at: \"action:b:first\"").resolve(10, schedule) == std::vector<int>{3, 8});
+  CHECK(at("at: \"action:b\"").resolve(10, schedule) == std::vector<int>{3, 4, 8, 9, 10});
+  // Modifiers in any order; an unknown one is named.
+  CHECK(at("at: \"action:a:no_initial:first\"").resolve(10, schedule) == std::vector<int>{5});
+  auto e = config_error([&] { (void)at("at: \"action:a:last\""); });
+  CHECK(e.message().find("unknown modifier 'last'") != std::string::npos);
 }
 
 TEST_CASE("placement: errors are located at the key", "[options]") {

@@ -29,7 +29,8 @@ std::optional<long long> parse_int(const std::string& t) {
 
 const char* placement_forms =
     "all, initial, final, intervals, action:NAME (or action:A,B for several), "
-    "action:NAME:no_final, a node index, or a list "
+    "action:NAME:MODIFIER... with modifiers no_final, first (the first node of each run), "
+    "no_initial (not node 0), a node index, or a list "
     "[first, last] of node indices (negatives count from the end, -1 = the final node)";
 
 config::ConfigError placement_error(const config::Node& node, std::string_view key,
@@ -66,18 +67,32 @@ Placement placement_from(const config::Node& node, std::string_view key) {
     if (t == "final") return Placement::final_node();
     if (t == "intervals") return Placement::intervals();
     if (t.rfind("action:", 0) == 0) {
-      std::string rest = t.substr(7);
-      bool include_final = true;
-      const std::string suffix = ":no_final";
-      if (rest.size() > suffix.size() &&
-          rest.compare(rest.size() - suffix.size(), suffix.size(), suffix) == 0) {
-        include_final = false;
-        rest.resize(rest.size() - suffix.size());
+      // action:NAMES[:MODIFIER]...: the modifiers in any order.
+      std::vector<std::string> parts;
+      for (std::size_t b = 7;;) {
+        const std::size_t e = t.find(':', b);
+        parts.push_back(t.substr(b, e == std::string::npos ? std::string::npos : e - b));
+        if (e == std::string::npos) break;
+        b = e + 1;
       }
-      bool valid = !rest.empty() && rest.find(':') == std::string::npos && rest.front() != ',' &&
-                   rest.back() != ',' && rest.find(",,") == std::string::npos;
+      const std::string& names = parts.front();
+      const bool valid = !names.empty() && names.front() != ',' && names.back() != ',' &&
+                         names.find(",,") == std::string::npos;
       if (!valid) throw placement_error(node, key, "'" + t + "' is not a valid action placement");
-      return Placement::of_action(rest, include_final);
+      Placement p = Placement::of_action(names, true);
+      for (std::size_t i = 1; i < parts.size(); ++i) {
+        if (parts[i] == "no_final")
+          p.include_final = false;
+        else if (parts[i] == "first")
+          p.first_of_run = true;
+        else if (parts[i] == "no_initial")
+          p.skip_initial = true;
+        else
+          throw placement_error(node, key,
+                                "unknown modifier '" + parts[i] + "' in '" + t +
+                                    "' (modifiers: no_final, first, no_initial)");
+      }
+      return p;
     }
     throw placement_error(node, key, "unknown placement '" + t + "'");
   }
@@ -140,7 +155,8 @@ std::string placement_text(const Placement& p) {
     case Placement::Where::range:
       return "[" + std::to_string(p.first) + ", " + std::to_string(p.last) + "]";
     case Placement::Where::action:
-      return "action:" + p.action + (p.include_final ? "" : ":no_final");
+      return "action:" + p.action + (p.include_final ? "" : ":no_final") +
+             (p.first_of_run ? ":first" : "") + (p.skip_initial ? ":no_initial" : "");
   }
   return "?";
 }

@@ -53,6 +53,13 @@ std::vector<int> Placement::resolve(int n, const Schedule& schedule) const {
       }
       std::sort(nodes.begin(), nodes.end());
       nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+      if (first_of_run) {
+        std::vector<int> firsts;
+        for (std::size_t i = 0; i < nodes.size(); ++i)
+          if (i == 0 || nodes[i - 1] != nodes[i] - 1) firsts.push_back(nodes[i]);
+        nodes = std::move(firsts);
+      }
+      if (skip_initial && !nodes.empty() && nodes.front() == 0) nodes.erase(nodes.begin());
       break;
     }
   }
@@ -72,7 +79,8 @@ std::string Placement::str() const {
     case Where::range:
       return "nodes " + std::to_string(first) + ".." + std::to_string(last);
     case Where::action:
-      return "action " + action;
+      return "action " + action + (first_of_run ? " (first node of each run)" : "") +
+             (skip_initial ? " (not node 0)" : "");
   }
   return "?";
 }

@@ -177,4 +177,37 @@ void write_result(const std::filesystem::path& dir, const Setup& setup, ocp::Dis
   write_csv(dir / "controls.csv", tu, t.control_names, t.u);
 }
 
+nlp::Point warm_start_from(const nlohmann::json& result, const nlp::Problem& problem, bool duals) {
+  auto numbers = [](const nlohmann::json& doc, const char* key, const char* what) {
+    if (!doc.is_object() || !doc.contains(key) || !doc[key].is_array())
+      throw std::invalid_argument(std::string("the result has no ") + what);
+    std::vector<double> v;
+    v.reserve(doc[key].size());
+    for (const auto& x : doc[key]) {
+      if (!x.is_number())
+        throw std::invalid_argument(std::string("the result's ") + what + " has a non-number at [" +
+                                    std::to_string(v.size()) + "]");
+      v.push_back(x.get<double>());
+    }
+    return v;
+  };
+  auto expect = [](const std::vector<double>& v, int n, const char* what, const char* of) {
+    if (static_cast<int>(v.size()) != n)
+      throw std::invalid_argument(std::string("the result has ") + std::to_string(v.size()) + " " +
+                                  what + ", the problem " + std::to_string(n) + " " + of +
+                                  ": not the same model, horizon and schedule");
+  };
+  nlp::Point w;
+  w.x = numbers(result, "decision_vector", "decision_vector");
+  expect(w.x, problem.n_var(), "variables", "variables");
+  if (duals) {
+    const nlohmann::json m = result.value("multipliers", nlohmann::json());
+    w.lam_g = numbers(m, "constraints", "multipliers.constraints");
+    w.lam_x = numbers(m, "bounds", "multipliers.bounds");
+    expect(w.lam_g, problem.n_con(), "constraint multipliers", "constraints");
+    expect(w.lam_x, problem.n_var(), "bound multipliers", "variables");
+  }
+  return w;
+}
+
 }  // namespace belay::run

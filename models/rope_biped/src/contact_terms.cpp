@@ -303,11 +303,44 @@ config::Schema NoSlip::schema() {
   config::Schema s;
   s.add(ocp::placement_option("all"));
   s.add(Option::string("point").required().doc("The contact point (e.g. left_foot)"));
+  s.add(Option::enumeration("components", {"all", "tangential", "normal"})
+            .default_value("all")
+            .doc("all: 3 rows (world velocity); tangential: 2 rows in the surface plane; normal: "
+                 "1 row along the normal"));
+  s.add(Option::real_vector("normal")
+            .default_value({1.0, 0.0, 0.0})
+            .doc("Surface normal (components tangential or normal)"));
   s.add(family_option("no_slip"));
   return s;
 }
 
-NoSlip::NoSlip(const config::Options& options) : TermBase("no_slip", options) {}
+NoSlip::NoSlip(const config::Options& options) : TermBase("no_slip", options) {
+  const std::string which = options.get<std::string>("components");
+  if (which == "all") return;
+  auto n = vec3(options, "normal");
+  const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+  if (!(len > 0)) options.fail("normal", "must not be the zero vector");
+  for (double& c : n) c /= len;
+  if (which == "normal") {
+    directions_.push_back(n);
+    return;
+  }
+  // Two unit tangents: n x e with e the world axis least aligned with n, then n x t1.
+  int axis = 0;
+  for (int i = 1; i < 3; ++i)
+    if (std::abs(n[i]) < std::abs(n[axis])) axis = i;
+  std::array<double, 3> e{0, 0, 0};
+  e[axis] = 1;
+  auto cross = [](const std::array<double, 3>& a, const std::array<double, 3>& b) {
+    return std::array<double, 3>{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
+                                 a[0] * b[1] - a[1] * b[0]};
+  };
+  auto t1 = cross(n, e);
+  const double l1 = std::sqrt(t1[0] * t1[0] + t1[1] * t1[1] + t1[2] * t1[2]);
+  for (double& c : t1) c /= l1;
+  directions_.push_back(t1);
+  directions_.push_back(cross(n, t1));
+}
 
 ocp::TermOutput NoSlip::build(const ocp::Stage& stage) const {
   const FloatingBase& robot = floating_base_of(stage, options_);
@@ -315,9 +348,16 @@ ocp::TermOutput NoSlip::build(const ocp::Stage& stage) const {
     return robot.velocity(options_.get<std::string>("point"), stage.x);
   });
   ocp::TermOutput out;
-  out.rows.g = v;
-  out.rows.lower.assign(3, 0.0);
-  out.rows.upper.assign(3, 0.0);
+  if (directions_.empty()) {
+    out.rows.g = v;
+  } else {
+    out.rows.g.resize(static_cast<Eigen::Index>(directions_.size()));
+    for (std::size_t r = 0; r < directions_.size(); ++r)
+      out.rows.g[static_cast<Eigen::Index>(r)] =
+          directions_[r][0] * v[0] + directions_[r][1] * v[1] + directions_[r][2] * v[2];
+  }
+  out.rows.lower.assign(static_cast<std::size_t>(out.rows.g.size()), 0.0);
+  out.rows.upper.assign(static_cast<std::size_t>(out.rows.g.size()), 0.0);
   return out;
 }
 

@@ -1,7 +1,9 @@
 // belay::ocp options helpers — config options shared by term (and model) plugins.
 //
 //   placement  the "at" option of every term:  at: all | initial | final | intervals
-//              | action:NAME | action:NAME:no_final | K (one node) | [first, last]
+//              | action:NAME[:MODIFIER]... | K (one node) | [first, last]
+//              (modifiers: no_final — not the final node N; first — only the first node of each
+//              run of consecutive nodes, e.g. a contact's touch-down; no_initial — not node 0)
 //              (action:A,B — the nodes of any of several actions, e.g. both stances of a foot)
 //              (node indices, inclusive; negatives count from the end, -1 = the final node N)
 //   numbers    options that take a number or a list of numbers (a number is broadcast)

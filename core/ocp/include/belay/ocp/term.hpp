@@ -36,6 +36,11 @@ struct Placement {
   int last = -1;       // range: inclusive
   std::string action;  // action: the schedule's action name, or several: "L,D"
   bool include_final = true;  // action: also its final node N when it ends the horizon
+  // action: only the first node of each run of consecutive nodes (":first"; for a contact, its
+  // touch-down nodes), so that a row that a run's earlier nodes already imply is not repeated.
+  bool first_of_run = false;
+  // action: not node 0 (":no_initial"), which an initial-state term may already fix.
+  bool skip_initial = false;
 
   static Placement make(Where w) {
     Placement p;
@@ -58,7 +63,8 @@ struct Placement {
     p.include_final = include_final;
     return p;
   }
-  // Node indices, increasing. Throws std::invalid_argument for a range outside
+  // Node indices, increasing (":first" is applied before ":no_initial"). Throws
+  // std::invalid_argument for a range outside
   // the horizon or an unknown action (naming the known ones).
   std::vector<int> resolve(int n_intervals, const Schedule& schedule) const;
   std::string str() const;

@@ -27,4 +27,11 @@ nlohmann::json result_json(const Setup& setup, ocp::Discretization& disc, const 
 void write_result(const std::filesystem::path& dir, const Setup& setup, ocp::Discretization& disc,
                   const nlp::Result& result, std::optional<double> setup_time = std::nullopt);
 
+// A warm start from a saved result (its "decision_vector", and with duals its "multipliers")
+// for `problem`, whose variables (and with duals, rows) must be the result's in number: else
+// std::invalid_argument naming both sizes. NaN entries (a failed evaluation written as null) are
+// refused too. Any config with the same model, horizon and schedule fits: e.g. a relaxed problem
+// (fewer rows) whose solution starts the full one.
+nlp::Point warm_start_from(const nlohmann::json& result, const nlp::Problem& problem, bool duals);
+
 }  // namespace belay::run

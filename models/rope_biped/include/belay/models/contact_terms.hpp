@@ -82,11 +82,20 @@ class ContactSurface : public terms::TermBase {
   bool gap_ = false;
 };
 
+// The contact point's world velocity is 0: all 3 components (the paper's rows), or only the 2
+// tangential ones or the 1 along the surface normal. Where contact_surface already holds the point
+// on the plane at consecutive nodes, the normal component is implied there up to O(dt^2) (the
+// integrator moves the point by dt v + dt^2 a / 2), so imposing it at every node too makes the
+// equality Jacobian singular to about 1e-9 (docs/rappelling.md); imposing it at touch-down only
+// (placement action:NAME:first) keeps touch-down without impact.
 class NoSlip : public terms::TermBase {
  public:
   explicit NoSlip(const config::Options& options);
   static config::Schema schema();
   ocp::TermOutput build(const ocp::Stage& stage) const override;
+
+ private:
+  std::vector<std::array<double, 3>> directions_;  // empty: the 3 world axes
 };
 
 // The pyramid in the contact frame (t, b = n x t, n) with n the inward normal (the direction the
