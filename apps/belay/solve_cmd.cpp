@@ -1,4 +1,5 @@
 #include <chrono>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -65,7 +66,13 @@ Command add_solve(CLI::App& app) {
       throw std::invalid_argument("--warm-duals needs --warm-start");
     }
     nlp::Result r = s.solver->solve(nlp, warm ? &*warm : nullptr);
-    run::write_result(a->out, s, *disc, r, setup_time);
+    run::SolveInfo info;
+    info.setup_time = setup_time;
+    if (warm) {
+      info.warm_start = std::filesystem::absolute(a->warm).string();
+      info.warm_duals = a->warm_duals;
+    }
+    run::write_result(a->out, s, *disc, r, info);
     std::cout << fmt::format(
         "belay: {} after {} iterations, objective {:.10g}, violation {:.3g}, {:.3f} s ({:.3f} s in "
         "evaluations)\n",

@@ -15,9 +15,11 @@
 #   velocity: 11 rows whose Jacobian rows repeat the initial state's).
 # - options/free_initial_bounds.yaml: no variable boxes at node 0, where q_r and w sit exactly on
 #   their bounds (spec §8.1).
+# - options/mumps_workspace.yaml: MUMPS's workspace at its estimate plus 20 %, not 1000 %: the
+#   same iterates, without the page faults (performance only).
 #
 # 5874 variables, 6367 constraints (jump.yaml: 6486).
-base: [jump.yaml, options/free_initial_bounds.yaml]
+base: [jump.yaml, options/free_initial_bounds.yaml, options/mumps_workspace.yaml]
 terms:
   anchor: {options: {at: [1, -1]}}
   left_on_wall: {options: {at: "action:D:no_final:first:no_initial"}}

@@ -47,6 +47,20 @@ if(EXISTS /usr/bin/python3)
   endforeach()
 endif()
 
+# The flagship: scripts/run-rappelling solves the four scenarios (the gap in its two stages),
+# replays and plots them, then check_rappelling.py checks what the paper reports and the paper
+# formulation's rows on each result. About 3 minutes on 2 cores; not in the sanitizer build
+# (Debug, -O1), where it would take far longer.
+if(EXISTS /usr/bin/python3 AND NOT CMAKE_BUILD_TYPE STREQUAL "Debug")
+  add_test(NAME rappelling:four-scenarios
+    COMMAND /bin/bash -c "\"$0\" --out \"$1\" && /usr/bin/python3 \"$2\" \"$3\" \"$1\" \"$4\""
+            ${PROJECT_SOURCE_DIR}/scripts/run-rappelling ${CMAKE_CURRENT_BINARY_DIR}/rappelling
+            ${CMAKE_CURRENT_SOURCE_DIR}/check_rappelling.py $<TARGET_FILE:belay>
+            ${PROJECT_SOURCE_DIR}/examples/rappelling)
+  set_tests_properties(rappelling:four-scenarios PROPERTIES TIMEOUT 1800
+    ENVIRONMENT "BELAY_PLUGIN_PATH=${BELAY_PLUGIN_BUILD_DIR};BELAY_BUILD_DIR=${PROJECT_BINARY_DIR}")
+endif()
+
 # belay model: values parsed from --json (C++), then one test per kind of bad input.
 find_package(nlohmann_json 3 REQUIRED)
 belay_add_test(test_model_cli SOURCES test_model_cli.cpp LIBS nlohmann_json::nlohmann_json)

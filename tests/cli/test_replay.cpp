@@ -74,6 +74,48 @@ TEST_CASE("replay: a solved result holds, a tampered one does not", "[run][repla
                     Contains("not a belay result"));
 }
 
+TEST_CASE("warm start from a result: sizes checked, provenance written", "[run][warm_start]") {
+  const auto out = std::filesystem::temp_directory_path() / "belay_test_warm_start";
+  const nlohmann::json result = solve_to_json(std::string(BELAY_CLI_DATA_DIR) + "/good.yaml", out);
+  run::Setup s = run::load_setup(std::string(BELAY_CLI_DATA_DIR) + "/good.yaml", {}, registry());
+  auto d = s.transcription->transcribe(*s.problem, s.integrator);
+  const nlp::Point primal = run::warm_start_from(result, d->nlp(), false);
+  CHECK(primal.x == result["decision_vector"].get<std::vector<double>>());
+  CHECK(primal.lam_g.empty());
+  const nlp::Point both = run::warm_start_from(result, d->nlp(), true);
+  CHECK(both.lam_g.size() == static_cast<std::size_t>(d->nlp().n_con()));
+  CHECK(both.lam_x.size() == static_cast<std::size_t>(d->nlp().n_var()));
+  // From the solution with its multipliers, the same problem takes a few iterations (Ipopt moves
+  // the point back into the interior first), fewer than from the guess.
+  const nlp::Result again = s.solver->solve(d->nlp(), &both);
+  CHECK(again.stats.success);
+  CHECK(again.stats.iterations <= 5);
+  CHECK(again.stats.iterations < result["stats"]["iterations"].get<int>());
+  run::SolveInfo info;
+  info.warm_start = "prev.json";
+  info.warm_duals = true;
+  run::write_result(out / "again", s, *d, again, info);
+  std::ifstream is(out / "again" / "result.json");
+  const auto j = nlohmann::json::parse(is);
+  CHECK(j["warm_start"]["file"] == "prev.json");
+  CHECK(j["warm_start"]["duals"] == true);
+  CHECK_FALSE(result.contains("warm_start"));
+
+  // Another problem's sizes, a missing or a non-number entry: named.
+  run::Setup longer =
+      run::load_setup(std::string(BELAY_CLI_DATA_DIR) + "/good_30.yaml", {}, registry());
+  auto d30 = longer.transcription->transcribe(*longer.problem, longer.integrator);
+  CHECK_THROWS_WITH(run::warm_start_from(result, d30->nlp(), false),
+                    Contains("the result has 104 variables, the problem 154"));
+  nlohmann::json broken = result;
+  broken["decision_vector"][3] = nullptr;
+  CHECK_THROWS_WITH(run::warm_start_from(broken, d->nlp(), false), Contains("non-number at [3]"));
+  broken.erase("multipliers");
+  broken["decision_vector"][3] = 0.0;
+  CHECK_THROWS_WITH(run::warm_start_from(broken, d->nlp(), true),
+                    Contains("no multipliers.constraints"));
+}
+
 TEST_CASE("replay: named terms keep their order, so the multipliers match the rows",
           "[run][replay]") {
   // JSON objects sort their keys; the rows of named terms (and their multipliers) follow the

@@ -394,6 +394,20 @@ TEST_CASE("base overlays deep-merge and keep each file's locations", "[config]")
     CHECK(o.get<std::string>("name") == "two");
     CHECK(o.get<int>("intervals") == 5);
   }
+  SECTION("a base reached twice is merged once") {
+    // Two overlays of one scenario: the second must not reset what the first one changed.
+    tmp.write("scenario.yaml", "name: scenario\nintervals: 5\nmethod: rk4\n");
+    tmp.write("fewer.yaml", "base: scenario.yaml\nintervals: 3\n");
+    tmp.write("euler.yaml", "base: scenario.yaml\nmethod: euler\n");
+    const auto f = tmp.write("both.yaml", "base: [fewer.yaml, euler.yaml]\n");
+    const auto o = cfg::validate(cfg::load_file(f), problem_schema());
+    CHECK(o.get<int>("intervals") == 3);
+    CHECK(o.get<std::string>("method") == "euler");
+    CHECK(o.get<std::string>("name") == "scenario");
+    // Listing the same base twice is not a cycle either.
+    const auto g = tmp.write("twice.yaml", "base: [fewer.yaml, fewer.yaml]\nname: g\n");
+    CHECK(cfg::validate(cfg::load_file(g), problem_schema()).get<int>("intervals") == 3);
+  }
   SECTION("missing and circular bases") {
     const auto m = tmp.write("m.yaml", "name: x\nbase: nowhere.yaml\n");
     auto err = config_error([&] { (void)cfg::load_file(m); });

@@ -566,10 +566,15 @@ void check_replay_holds(const std::map<std::string, double>& worst_in, double bo
   CHECK(bounds <= 1e-8);
 }
 
-// The rope's own torque, from the saved quantities: it pulls (tau_rope <= 0) at every interval.
-void check_rope_pulls(const nlohmann::json& result) {
+// Solves, then checks the replay of the saved result on its own rows, and that the rope's own
+// torque (from the saved quantities) pulls, tau_rope <= 0, at every interval. Returns the result.
+nlohmann::json solve_and_replay(const char* config, plugin::Registry& registry, const char* dir) {
+  const auto result = solve_short_jump(config, registry, dir);
+  double bounds = 0;
+  check_replay_holds(replayed(result, registry, nullptr, &bounds), bounds);
   const auto& tau = result["quantities"]["tau"];
   for (std::size_t k = 0; k + 1 < tau.size(); ++k) CHECK(tau[k][15].get<double>() <= 1e-6);
+  return result;
 }
 }  // namespace
 
@@ -580,11 +585,7 @@ TEST_CASE("rope_biped: the regularized short jump converges and its replay holds
   // without slipping and inside the cone, flight feet carry no force, passive joints no torque.
   const auto o = plugin::SearchOptions::only({BELAY_TEST_PLUGIN_DIR});
   plugin::Registry registry(o);
-  const auto result =
-      solve_short_jump(BELAY_TEST_MINI_JUMP_REGULARIZED, registry, "belay_test_mini_jump");
-  double bounds = 0;
-  check_replay_holds(replayed(result, registry, nullptr, &bounds), bounds);
-  check_rope_pulls(result);
+  solve_and_replay(BELAY_TEST_MINI_JUMP_REGULARIZED, registry, "belay_test_mini_jump");
 }
 
 TEST_CASE("rope_biped: the short jump without redundant stance rows converges, no regularization",
@@ -596,10 +597,7 @@ TEST_CASE("rope_biped: the short jump without redundant stance rows converges, n
   const auto o = plugin::SearchOptions::only({BELAY_TEST_PLUGIN_DIR});
   plugin::Registry registry(o);
   const auto result =
-      solve_short_jump(BELAY_TEST_MINI_JUMP_IMPROVED, registry, "belay_test_mini_jump_improved");
-  double bounds = 0;
-  check_replay_holds(replayed(result, registry, nullptr, &bounds), bounds);
-  check_rope_pulls(result);
+      solve_and_replay(BELAY_TEST_MINI_JUMP_IMPROVED, registry, "belay_test_mini_jump_improved");
   auto paper = replayed(result, registry, BELAY_TEST_MINI_JUMP);
   CHECK(paper["contact_surface"] > 0);  // not imposed between touch-downs: the feet may drift
   CHECK(paper["contact_surface"] <= 1e-3);

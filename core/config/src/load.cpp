@@ -101,11 +101,16 @@ Node load_file_raw(const std::filesystem::path& file) {
 
 namespace {
 
-Node load_with_bases(const std::filesystem::path& file, std::vector<std::filesystem::path>& stack) {
+// stack: the chain of including files (for cycles); seen: every file merged so far in this load,
+// so that a base reached twice (a diamond: two overlays of the same scenario) is merged once, at
+// its first appearance, and the second overlay does not reset what the first one changed.
+Node load_with_bases(const std::filesystem::path& file, std::vector<std::filesystem::path>& stack,
+                     std::vector<std::filesystem::path>& seen) {
   std::error_code ec;
   auto canonical = std::filesystem::weakly_canonical(file, ec);
   if (ec) canonical = std::filesystem::absolute(file);
   Node doc = load_file_raw(file);
+  seen.push_back(canonical);
   if (!doc.is_map()) return doc;
   const MapEntry* base = doc.find_entry("base");
   if (!base) return doc;
@@ -139,7 +144,8 @@ Node load_with_bases(const std::filesystem::path& file, std::vector<std::filesys
       throw ConfigError(
           name->location(), "base",
           "base config '" + name->text() + "' not found (looked for " + p.string() + ")");
-    Node b = load_with_bases(p, stack);
+    if (std::find(seen.begin(), seen.end(), pc) != seen.end()) continue;  // merged already
+    Node b = load_with_bases(p, stack, seen);
     if (!b.is_map() && !b.is_null())
       throw ConfigError(b.location(), "", "a base config must be a map, got " + b.describe());
     if (first) {
@@ -159,8 +165,8 @@ Node load_with_bases(const std::filesystem::path& file, std::vector<std::filesys
 }  // namespace
 
 Node load_file(const std::filesystem::path& file) {
-  std::vector<std::filesystem::path> stack;
-  return load_with_bases(file, stack);
+  std::vector<std::filesystem::path> stack, seen;
+  return load_with_bases(file, stack, seen);
 }
 
 void merge(Node& target, const Node& overlay) {

@@ -7,6 +7,8 @@
 #include <limits>
 #include <system_error>
 
+#include "split.hpp"
+
 namespace belay::ocp {
 
 namespace {
@@ -68,13 +70,7 @@ Placement placement_from(const config::Node& node, std::string_view key) {
     if (t == "intervals") return Placement::intervals();
     if (t.rfind("action:", 0) == 0) {
       // action:NAMES[:MODIFIER]...: the modifiers in any order.
-      std::vector<std::string> parts;
-      for (std::size_t b = 7;;) {
-        const std::size_t e = t.find(':', b);
-        parts.push_back(t.substr(b, e == std::string::npos ? std::string::npos : e - b));
-        if (e == std::string::npos) break;
-        b = e + 1;
-      }
+      const std::vector<std::string> parts = detail::split(std::string_view(t).substr(7), ':');
       const std::string& names = parts.front();
       const bool valid = !names.empty() && names.front() != ',' && names.back() != ',' &&
                          names.find(",,") == std::string::npos;

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "belay/ocp/model.hpp"
+#include "split.hpp"
 
 namespace belay::ocp {
 
@@ -33,13 +34,7 @@ std::vector<int> Placement::resolve(int n, const Schedule& schedule) const {
     }
     case Where::action: {
       // "L,D": the union of the nodes of several actions (a foot is in stance in both).
-      std::vector<std::string> wanted;
-      for (std::size_t b = 0;;) {
-        const std::size_t e = action.find(',', b);
-        wanted.push_back(action.substr(b, e == std::string::npos ? std::string::npos : e - b));
-        if (e == std::string::npos) break;
-        b = e + 1;
-      }
+      const std::vector<std::string> wanted = detail::split(action, ',');
       for (const auto& w : wanted) {
         bool known = false;
         for (const auto& a : schedule.actions()) known |= a == w;

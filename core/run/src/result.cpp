@@ -94,7 +94,7 @@ json nlp_summary(nlp::StagedProblem& nlp) {
 }
 
 json result_json(const Setup& setup, ocp::Discretization& disc, const nlp::Result& result,
-                 std::optional<double> setup_time) {
+                 const SolveInfo& info) {
   json j;
   j["format"] = "belay-result/1";
   j["config"] = config::to_json(setup.config);
@@ -126,7 +126,9 @@ json result_json(const Setup& setup, ocp::Discretization& disc, const nlp::Resul
                 {"n_eval_g", st.n_eval_g},
                 {"n_eval_jac_g", st.n_eval_jac_g},
                 {"n_eval_hessian", st.n_eval_hessian}};
-  if (setup_time) j["stats"]["setup_time"] = *setup_time;
+  if (info.setup_time) j["stats"]["setup_time"] = *info.setup_time;
+  if (!info.warm_start.empty())
+    j["warm_start"] = {{"file", info.warm_start}, {"duals", info.warm_duals}};
   j["nlp"] = nlp_summary(disc.nlp());
 
   const ocp::Trajectories t = disc.trajectories(result.solution.x);
@@ -163,9 +165,9 @@ json result_json(const Setup& setup, ocp::Discretization& disc, const nlp::Resul
 }
 
 void write_result(const std::filesystem::path& dir, const Setup& setup, ocp::Discretization& disc,
-                  const nlp::Result& result, std::optional<double> setup_time) {
+                  const nlp::Result& result, const SolveInfo& info) {
   std::filesystem::create_directories(dir);
-  const json j = result_json(setup, disc, result, setup_time);
+  const json j = result_json(setup, disc, result, info);
   {
     std::ofstream os(dir / "result.json");
     if (!os) throw std::runtime_error("cannot write " + (dir / "result.json").string());

@@ -21,7 +21,10 @@ namespace belay::config {
 /// Reads a YAML file and resolves its base overlays: if the top-level map has a key `base` (a file
 /// name, or a list of them, relative to the including file), those files are loaded (recursively,
 /// cycles are refused), merged in order, and this file is deep-merged over them (see merge()); the
-/// `base` key is removed. Every node keeps the location of the file it came from.
+/// `base` key is removed. A file reached a second time (e.g. `base: [jump_improved.yaml,
+/// jump_code_weights.yaml]`, both overlays of jump.yaml) is merged once, at its first appearance,
+/// so that the second overlay adds its own changes without undoing the first one's. Every node
+/// keeps the location of the file it came from.
 [[nodiscard]] Node load_file(const std::filesystem::path& file);
 
 /// Deep merge of `overlay` into `target`: maps merge key by key (recursively), anything else

@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <optional>
+#include <string>
 
 #include <nlohmann/json.hpp>
 
@@ -18,14 +19,21 @@ namespace belay::run {
 // NLP size and the breakdown of rows by term family.
 nlohmann::json nlp_summary(nlp::StagedProblem& nlp);
 
-// setup_time (s: config, plugins, problem and transcription, measured by the caller) is written
-// as stats.setup_time when given, so that a benchmark can tell it from the solve.
+// What the caller knows about the solve beyond its result.
+struct SolveInfo {
+  // s: config, plugins, problem and transcription (stats.setup_time), so that a benchmark can
+  // tell it from the solve.
+  std::optional<double> setup_time;
+  std::string warm_start;   // the result.json the solve started from ("warm_start.file"), or ""
+  bool warm_duals = false;  // it started from that result's multipliers too
+};
+
 nlohmann::json result_json(const Setup& setup, ocp::Discretization& disc, const nlp::Result& result,
-                           std::optional<double> setup_time = std::nullopt);
+                           const SolveInfo& info = {});
 
 // Writes result.json, states.csv, controls.csv (and parameters in the JSON) into dir (created).
 void write_result(const std::filesystem::path& dir, const Setup& setup, ocp::Discretization& disc,
-                  const nlp::Result& result, std::optional<double> setup_time = std::nullopt);
+                  const nlp::Result& result, const SolveInfo& info = {});
 
 // A warm start from a saved result (its "decision_vector", and with duals its "multipliers")
 // for `problem`, whose variables (and with duals, rows) must be the result's in number: else
