@@ -40,6 +40,16 @@ Command add_check(CLI::App& app) {
         j["inequalities"].get<int>());
     std::cout << fmt::format("  nonzeros     Jacobian {}, Hessian (lower) {}\n",
                              j["jacobian_nonzeros"].get<int>(), j["hessian_nonzeros"].get<int>());
+    const auto& st = j["stages"];
+    if (st["available"].get<bool>())
+      std::cout << fmt::format(
+          "  stages       {} ({} dynamics; per stage at most nx {}, nu {}, {} dynamics rows, {} "
+          "stage rows; {} parameters)\n",
+          st["stages"].get<int>(), st["dynamics"].get<std::string>(), st["max_nx"].get<int>(),
+          st["max_nu"].get<int>(), st["max_dynamics_rows"].get<int>(),
+          st["max_stage_rows"].get<int>(), st["parameters"].get<int>());
+    else
+      std::cout << fmt::format("  stages       none: {}\n", st["reason"].get<std::string>());
     std::cout << "  rows per term family:\n";
     for (const auto& f : j["families"])
       std::cout << fmt::format("    {:<28} {:>6} rows {:>6} cost terms\n",

@@ -7,4 +7,6 @@ belay_add_library(nlp
     src/timed_problem.cpp
     src/derivative_check.cpp
     src/staged.cpp
+    src/staged_view.cpp
+    src/stage_structure.cpp
   PUBLIC_DEPS belay::sym)

@@ -49,3 +49,38 @@ if(TARGET test_cvodes)
     target_compile_definitions(test_cvodes PRIVATE BELAY_TEST_HAVE_IPOPT)
   endif()
 endif()
+
+# Trapezoidal collocation (the third transcription on the kit), a model's own discrete step under
+# every transcription, and B1/B3 with Ipopt.
+belay_add_test(test_trapezoidal SOURCES test_trapezoidal.cpp
+  LIBS belay::trapezoidal belay::direct_collocation belay::multiple_shooting belay::integrators
+       belay::run belay::plugin)
+if(TARGET test_trapezoidal)
+  add_dependencies(test_trapezoidal belay_plugin_trapezoidal belay_plugin_multiple_shooting
+                   belay_plugin_rk4 belay_model_cart_pole belay_model_brachistochrone
+                   belay_term_initial_state belay_term_final_state belay_term_regularization
+                   belay_term_min_time)
+  target_compile_definitions(test_trapezoidal PRIVATE
+    BELAY_TEST_PLUGIN_DIR="${BELAY_PLUGIN_BUILD_DIR}" BELAY_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  if(TARGET belay_plugin_ipopt)
+    add_dependencies(test_trapezoidal belay_plugin_ipopt)
+    target_compile_definitions(test_trapezoidal PRIVATE BELAY_TEST_HAVE_IPOPT)
+  endif()
+endif()
+
+# The stage structure of B1-B4 and the rappelling jump from their configs, under every
+# transcription (against the flat NLP), and the refusal of a Lie-group model under collocation.
+belay_add_test(test_stage_configs SOURCES test_stage_configs.cpp LIBS belay::run belay::plugin)
+if(TARGET test_stage_configs)
+  add_dependencies(test_stage_configs belay_plugin_multiple_shooting belay_plugin_direct_collocation
+                   belay_plugin_trapezoidal belay_plugin_rk4 belay_plugin_cvodes belay_plugin_ipopt
+                   belay_model_cart_pole belay_model_van_der_pol belay_model_brachistochrone
+                   belay_model_hanging_chain belay_model_rope_biped belay_term_initial_state
+                   belay_term_final_state belay_term_regularization belay_term_min_time
+                   belay_term_expression belay_term_tracking belay_term_bounds
+                   belay_term_underactuation belay_term_torque_bounds belay_term_rope_pull_only
+                   belay_term_point_fixed belay_term_contact_surface belay_term_no_slip
+                   belay_term_friction_cone belay_term_no_force belay_term_workspace_box)
+  target_compile_definitions(test_stage_configs PRIVATE
+    BELAY_TEST_PLUGIN_DIR="${BELAY_PLUGIN_BUILD_DIR}" BELAY_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

@@ -3,5 +3,5 @@
 # plugin "direct_collocation" (kind "transcription").
 belay_add_library(direct_collocation
   SOURCES src/direct_collocation.cpp src/radau.cpp
-  PUBLIC_DEPS belay::ocp)
+  PUBLIC_DEPS belay::transcription_kit)
 belay_add_plugin(belay_plugin_direct_collocation SOURCES src/plugin.cpp LIBS belay::direct_collocation)

@@ -1,5 +1,7 @@
 #include "belay/nlp/staged.hpp"
 
+#include "staged_view.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -25,6 +27,25 @@ StagedProblem::StagedProblem(int n_var)
       x_ub_(n_var, std::numeric_limits<double>::infinity()),
       x0_(n_var, 0.0) {
   if (n_var < 0) throw std::invalid_argument("nlp::StagedProblem: negative number of variables");
+}
+
+StagedProblem::~StagedProblem() = default;
+
+void StagedProblem::declare_stages(std::vector<StageDeclaration> stages, Range parameters,
+                                   bool explicit_dynamics) {
+  if (finalized_) throw std::logic_error("nlp::StagedProblem: declare_stages after finalize");
+  if (stages.empty()) throw std::invalid_argument("nlp::StagedProblem: no stages declared");
+  stage_decl_ = std::move(stages);
+  stage_params_ = parameters;
+  explicit_dynamics_ = explicit_dynamics;
+}
+
+StageStructure* StagedProblem::stage_structure() {
+  return view_.get();
+}
+
+std::string StagedProblem::stage_structure_error() const {
+  return view_ ? std::string() : view_error_;
 }
 
 void StagedProblem::set_bounds(int i, double lower, double upper) {
@@ -212,6 +233,11 @@ void StagedProblem::finalize() {
   out_.assign(max_out, 0.0);
   work_.assign(std::max<std::size_t>(max_work, 1), 0.0);
   finalized_ = true;
+  if (!stage_decl_.empty()) {
+    std::string why;
+    view_ = StagedView::place(*this, why);
+    if (!view_) view_error_ = std::move(why);
+  }
 }
 
 void StagedProblem::finalize_function_block(Stage& s) {
@@ -295,19 +321,44 @@ void StagedProblem::gather(const Instance& in, std::span<const double> x) {
   for (std::size_t i = 0; i < in.vars.size(); ++i) z_[i] = x[in.vars[i]];
 }
 
+const double* StagedProblem::eval_instance(const Instance& in, Part part, std::span<const double> x,
+                                           double* dst, double sigma, const double* lambda) {
+  const Stage& s = blocks_[in.block];
+  if (dst == nullptr) dst = out_.data();
+  gather(in, x);
+  const double* args[4] = {z_.data(), in.params.data(), nullptr, nullptr};
+  double* res[2] = {nullptr, nullptr};
+  switch (part) {
+    case Part::cost:
+      res[s.cost_slot] = dst;
+      s.cost.eval(args, res, work_.data());
+      break;
+    case Part::rows:
+      res[s.g_slot] = dst;
+      s.g.eval(args, res, work_.data());
+      break;
+    case Part::gradient:
+    case Part::jacobian:
+      res[0] = dst;
+      (part == Part::gradient ? s.grad : s.jac).eval(args, res, work_.data());
+      break;
+    case Part::hessian: {
+      int k = 2;
+      if (s.has_cost) args[k++] = &sigma;
+      if (s.ng > 0) args[k++] = lambda;
+      res[0] = dst;
+      s.hess.eval(args, res, work_.data());
+      break;
+    }
+  }
+  return dst;
+}
+
 bool StagedProblem::eval_f(std::span<const double> x, double& f) {
   check_finalized("eval_f");
   f = 0;
-  for (const Instance& in : instances_) {
-    const Stage& s = blocks_[in.block];
-    if (!s.has_cost) continue;
-    gather(in, x);
-    const double* args[2] = {z_.data(), in.params.data()};
-    double* res[2] = {nullptr, nullptr};
-    res[s.cost_slot] = out_.data();
-    s.cost.eval(args, res, work_.data());
-    f += out_[0];
-  }
+  for (const Instance& in : instances_)
+    if (blocks_[in.block].has_cost) f += *eval_instance(in, Part::cost, x);
   return std::isfinite(f);
 }
 
@@ -317,26 +368,16 @@ bool StagedProblem::eval_grad_f(std::span<const double> x, std::span<double> gra
   for (const Instance& in : instances_) {
     const Stage& s = blocks_[in.block];
     if (!s.has_cost) continue;
-    gather(in, x);
-    const double* args[2] = {z_.data(), in.params.data()};
-    double* res[1] = {out_.data()};
-    s.grad.eval(args, res, work_.data());
-    for (std::size_t i = 0; i < s.grad_col.size(); ++i) grad[in.vars[s.grad_col[i]]] += out_[i];
+    const double* v = eval_instance(in, Part::gradient, x);
+    for (std::size_t i = 0; i < s.grad_col.size(); ++i) grad[in.vars[s.grad_col[i]]] += v[i];
   }
   return all_finite(grad);
 }
 
 bool StagedProblem::eval_g(std::span<const double> x, std::span<double> g) {
   check_finalized("eval_g");
-  for (const Instance& in : instances_) {
-    const Stage& s = blocks_[in.block];
-    if (s.ng == 0) continue;
-    gather(in, x);
-    const double* args[2] = {z_.data(), in.params.data()};
-    double* res[2] = {nullptr, nullptr};
-    res[s.g_slot] = g.data() + in.row0;
-    s.g.eval(args, res, work_.data());
-  }
+  for (const Instance& in : instances_)
+    if (blocks_[in.block].ng > 0) eval_instance(in, Part::rows, x, g.data() + in.row0);
   return all_finite(g);
 }
 
@@ -344,13 +385,9 @@ bool StagedProblem::eval_jac_g(std::span<const double> x, std::span<double> valu
   check_finalized("eval_jac_g");
   std::fill(values.begin(), values.end(), 0.0);
   for (const Instance& in : instances_) {
-    const Stage& s = blocks_[in.block];
-    if (s.ng == 0) continue;
-    gather(in, x);
-    const double* args[2] = {z_.data(), in.params.data()};
-    double* res[1] = {out_.data()};
-    s.jac.eval(args, res, work_.data());
-    for (std::size_t k = 0; k < in.jac_nz.size(); ++k) values[in.jac_nz[k]] += out_[k];
+    if (blocks_[in.block].ng == 0) continue;
+    const double* v = eval_instance(in, Part::jacobian, x);
+    for (std::size_t k = 0; k < in.jac_nz.size(); ++k) values[in.jac_nz[k]] += v[k];
   }
   return all_finite(values);
 }
@@ -361,17 +398,11 @@ bool StagedProblem::eval_hessian(std::span<const double> x, double sigma,
   if (!has_hessian_) return false;
   std::fill(values.begin(), values.end(), 0.0);
   for (const Instance& in : instances_) {
-    const Stage& s = blocks_[in.block];
     if (in.hess_nz.empty()) continue;
-    gather(in, x);
-    const double* args[4] = {z_.data(), in.params.data(), nullptr, nullptr};
-    int k = 2;
-    if (s.has_cost) args[k++] = &sigma;
-    if (s.ng > 0) args[k++] = lambda.data() + in.row0;
-    double* res[1] = {out_.data()};
-    s.hess.eval(args, res, work_.data());
-    for (std::size_t j = 0; j < in.hess_nz.size(); ++j) values[in.hess_nz[j]] += out_[j];
-    for (int j : in.hess_twice) values[in.hess_nz[j]] += out_[j];
+    const double* v = eval_instance(in, Part::hessian, x, nullptr, sigma,
+                                    in.row0 >= 0 ? lambda.data() + in.row0 : nullptr);
+    for (std::size_t j = 0; j < in.hess_nz.size(); ++j) values[in.hess_nz[j]] += v[j];
+    for (int j : in.hess_twice) values[in.hess_nz[j]] += v[j];
   }
   return all_finite(values);
 }

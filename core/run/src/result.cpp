@@ -1,5 +1,6 @@
 #include "belay/run/result.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <iomanip>
 #include <limits>
@@ -8,6 +9,7 @@
 
 #include "belay/config/json.hpp"
 #include "belay/config/load.hpp"
+#include "belay/nlp/stage_structure.hpp"
 #include "belay/sym/function.hpp"
 
 namespace belay::run {
@@ -74,6 +76,28 @@ json quantities_json(const ocp::Model& model, const ocp::Trajectories& t) {
 
 }  // namespace
 
+json stage_summary(nlp::Problem& nlp) {
+  const nlp::StageStructure* ss = nlp.stage_structure();
+  if (!ss) return {{"available", false}, {"reason", nlp.stage_structure_error()}};
+  json j{{"available", true},
+         {"stages", ss->n_stages()},
+         {"parameters", ss->parameters().size},
+         {"dynamics", ss->explicit_dynamics() ? "explicit" : "implicit"}};
+  int max_nx = 0, max_nu = 0, max_dyn = 0, max_rows = 0;
+  for (int k = 0; k < ss->n_stages(); ++k) {
+    const nlp::StageInfo& s = ss->stage(k);
+    max_nx = std::max(max_nx, s.x.size);
+    max_nu = std::max(max_nu, s.u.size);
+    max_dyn = std::max(max_dyn, static_cast<int>(s.dynamics_rows.size()));
+    max_rows = std::max(max_rows, static_cast<int>(s.rows.size()));
+  }
+  j["max_nx"] = max_nx;
+  j["max_nu"] = max_nu;
+  j["max_dynamics_rows"] = max_dyn;
+  j["max_stage_rows"] = max_rows;
+  return j;
+}
+
 json nlp_summary(nlp::StagedProblem& nlp) {
   json j;
   j["variables"] = nlp.n_var();
@@ -90,6 +114,7 @@ json nlp_summary(nlp::StagedProblem& nlp) {
   for (const auto& f : nlp.families())
     fams.push_back({{"family", f.name}, {"rows", f.rows}, {"cost_terms", f.cost_instances}});
   j["families"] = fams;
+  j["stages"] = stage_summary(nlp);
   return j;
 }
 

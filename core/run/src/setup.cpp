@@ -282,6 +282,13 @@ Setup build_setup(config::Node document, plugin::Registry& registry) {
   // Transcription, integrator, solver.
   s.transcription = create<ocp::Transcription>(registry, top.get<Options>("transcription"),
                                                "transcription", s.plugins);
+  if (model->has_discrete_step() && !s.transcription->honours_discrete_step())
+    throw top.get<Options>("transcription")
+        .error("plugin", "'" + s.transcription->name() +
+                             "' cannot honour the Lie-group step of model '" + model->name() +
+                             "' (its option integration: lie_group, or the like): collocation "
+                             "writes its defects in the coordinates of x' = f(x, u). Use "
+                             "multiple_shooting, or let the model integrate its ODE");
   // Optional sections: present in the document, not merely defaulted by the schema.
   if (document.find("integrator"))
     s.integrator =

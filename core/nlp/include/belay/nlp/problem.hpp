@@ -2,7 +2,8 @@
 //
 //   minimize f(x)  subject to  x_lb <= x <= x_ub,  g_lb <= g(x) <= g_ub
 //
-// Transcriptions produce one; NLP solver plugins (Ipopt, NLopt) consume it.
+// Transcriptions produce one; NLP solver plugins (Ipopt, NLopt) consume it. Beside this flat
+// view a problem may publish its stage structure (stage_structure.hpp).
 // Derivatives are exact: the constraint Jacobian and the Hessian of the
 // Lagrangian sigma f + lambda^T g (lower triangle) have fixed sparsity
 // patterns, given once as coordinates, and values are written in the same
@@ -23,6 +24,8 @@
 #include <vector>
 
 namespace belay::nlp {
+
+class StageStructure;
 
 // Coordinates of the nonzeros of a sparse matrix, in value order.
 struct Pattern {
@@ -65,6 +68,13 @@ class Problem {
   // Optional structure, for logs and result files; empty if unknown.
   virtual std::vector<Block> variable_blocks() const { return {}; }
   virtual std::vector<Block> constraint_blocks() const { return {}; }
+
+  // The problem as a chain of stages, for structure-exploiting solvers (stage_structure.hpp);
+  // null if it has none, and then stage_structure_error() says why. Owned by the problem.
+  virtual StageStructure* stage_structure() { return nullptr; }
+  virtual std::string stage_structure_error() const {
+    return "the NLP does not publish a stage structure";
+  }
 };
 
 }  // namespace belay::nlp

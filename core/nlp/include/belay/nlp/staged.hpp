@@ -18,19 +18,30 @@
 //
 // Evaluation does not allocate; buffers are sized by finalize(). (A numeric
 // block may allocate inside its own evaluation.)
+//
+// Stages. A transcription that knows its stages declares them (declare_stages): which variables
+// form x_k and u_k, which are global parameters. finalize() then places every instance in the
+// stage it belongs to, and the problem publishes that stage structure (stage_structure.hpp),
+// evaluated from the same compiled blocks into dense per-stage matrices; or it says which
+// instance does not fit.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "belay/nlp/problem.hpp"
+#include "belay/nlp/stage_structure.hpp"
 #include "belay/sym/function.hpp"
 
 namespace belay::nlp {
 
+class StagedView;
+
 class StagedProblem : public Problem {
  public:
   explicit StagedProblem(int n_var);
+  ~StagedProblem() override;
 
   // ---- variables ----
   void set_bounds(int index, double lower, double upper);
@@ -56,6 +67,20 @@ class StagedProblem : public Problem {
                    std::vector<double> g_lb = {}, std::vector<double> g_ub = {});
   // Compiles derivatives and assembles the patterns; call once, after the last instance.
   void finalize();
+
+  // ---- stages ----
+  // Stage k owns the variables x[k] and u[k] (u empty at the last stage); `parameters` are the
+  // global ones. Stages and parameters must partition the variables, else the problem has no
+  // stage structure (stage_structure_error() says why). explicit_dynamics: the transcription
+  // promises the form F_k - x_{k+1} of its dynamics rows (stage_structure.hpp); finalize() checks
+  // it on the sparsity pattern and throws std::logic_error if it does not hold.
+  struct StageDeclaration {
+    Range x, u;
+  };
+  void declare_stages(std::vector<StageDeclaration> stages, Range parameters,
+                      bool explicit_dynamics);
+  StageStructure* stage_structure() override;
+  std::string stage_structure_error() const override;
 
   // Rows per constraint family and number of cost instances per family, in order of first use.
   struct Family {
@@ -87,6 +112,7 @@ class StagedProblem : public Problem {
   std::vector<Block> constraint_blocks() const override;
 
  private:
+  friend class StagedView;
   struct Stage {
     std::string family;
     int nz = 0, np = 0, ng = 0;
@@ -113,6 +139,12 @@ class StagedProblem : public Problem {
     std::vector<int> hess_twice;
   };
   void gather(const Instance& in, std::span<const double> x);
+  // One instance's part at x, written to dst (or to the scratch out_ if dst is null); returns
+  // where. lambda: the instance's own multipliers (hessian only).
+  enum class Part { cost, gradient, rows, jacobian, hessian };
+  const double* eval_instance(const Instance& in, Part part, std::span<const double> x,
+                              double* dst = nullptr, double sigma = 0,
+                              const double* lambda = nullptr);
   void finalize_function_block(Stage& s);
   void check_finalized(const char* what) const;
 
@@ -127,6 +159,12 @@ class StagedProblem : public Problem {
   Pattern jac_, hess_;
   // scratch, sized by finalize()
   std::vector<double> z_, out_, work_;
+  // stages: declared, then placed by finalize()
+  std::vector<StageDeclaration> stage_decl_;
+  Range stage_params_;
+  bool explicit_dynamics_ = false;
+  std::unique_ptr<StagedView> view_;
+  std::string view_error_ = "the transcription declared no stages";
 };
 
 }  // namespace belay::nlp

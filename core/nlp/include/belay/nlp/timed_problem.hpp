@@ -36,6 +36,9 @@ class TimedProblem final : public Problem {
   bool has_hessian() const override { return inner_.has_hessian(); }
   std::vector<Block> variable_blocks() const override { return inner_.variable_blocks(); }
   std::vector<Block> constraint_blocks() const override { return inner_.constraint_blocks(); }
+  // Forwarded as it is: evaluations through the stage view are not counted.
+  StageStructure* stage_structure() override { return inner_.stage_structure(); }
+  std::string stage_structure_error() const override { return inner_.stage_structure_error(); }
 
   bool eval_f(std::span<const double> x, double& f) override;
   bool eval_grad_f(std::span<const double> x, std::span<double> grad) override;

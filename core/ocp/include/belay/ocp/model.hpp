@@ -22,7 +22,7 @@ namespace belay::ocp {
 
 class Model {
  public:
-  static constexpr const char* plugin_interface = "belay::ocp::Model/1";
+  static constexpr const char* plugin_interface = "belay::ocp::Model/2";
   static constexpr const char* plugin_kind = "model";
 
   virtual ~Model() = default;
@@ -33,8 +33,12 @@ class Model {
   virtual sym::VectorX dynamics(const sym::VectorX& x, const sym::VectorX& u) const = 0;
 
   // A model whose configuration lives on a Lie group may step an interval itself, x_{k+1} of
-  // (x_k, u_k, h): transcriptions that step intervals (multiple shooting) then use it instead of
-  // their integrator. nullopt (the default): integrate dynamics() with the integrator.
+  // (x_k, u_k, h). has_discrete_step() says so, once and for all: a transcription that steps
+  // intervals (multiple shooting) then calls discrete_step() instead of its integrator, and one
+  // that cannot honour it (collocation, whose defects are written in coordinates) refuses the
+  // model (ocp/transcription.hpp). By default a model has none: discrete_step() returns nullopt
+  // and dynamics() is integrated.
+  virtual bool has_discrete_step() const { return false; }
   virtual std::optional<sym::VectorX> discrete_step(const sym::VectorX& /*x*/,
                                                     const sym::VectorX& /*u*/,
                                                     const sym::Expr& /*h*/) const {

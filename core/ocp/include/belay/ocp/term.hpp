@@ -109,7 +109,7 @@ struct TermOutput {
 
 class Term {
  public:
-  static constexpr const char* plugin_interface = "belay::ocp::Term/1";
+  static constexpr const char* plugin_interface = "belay::ocp::Term/2";
   static constexpr const char* plugin_kind = "term";
 
   virtual ~Term() = default;

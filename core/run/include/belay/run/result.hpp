@@ -18,6 +18,9 @@ namespace belay::run {
 
 // NLP size and the breakdown of rows by term family.
 nlohmann::json nlp_summary(nlp::StagedProblem& nlp);
+// The stage structure in brief ({"available": false, "reason": ...} if there is none): the
+// number of stages and parameters, the dynamics form, the largest nx, nu and row counts per stage.
+nlohmann::json stage_summary(nlp::Problem& nlp);
 
 // What the caller knows about the solve beyond its result.
 struct SolveInfo {

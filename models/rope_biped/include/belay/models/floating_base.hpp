@@ -81,6 +81,7 @@ class FloatingBase : public ocp::Model {
   ocp::VariableSet states() const override;
   ocp::VariableSet controls() const override;
   sym::VectorX dynamics(const sym::VectorX& x, const sym::VectorX& u) const override;
+  bool has_discrete_step() const override { return settings_.lie_group; }
   std::optional<sym::VectorX> discrete_step(const sym::VectorX& x, const sym::VectorX& u,
                                             const sym::Expr& h) const override;
   std::vector<std::string> quantities() const override;

@@ -9,7 +9,11 @@
 // Also the plugin "direct_collocation" of kind "transcription", options
 //   method  hermite_simpson (default) | radau
 //   degree  1..5, Radau points per interval (default 3; radau only)
-// An integrator given to transcribe() (or in the config) is ignored.
+// An integrator given to transcribe() (or in the config) is ignored. Built on the transcription
+// kit (kit.hpp): the layout, bounds, guesses, terms, boxes and row order are those of
+// ocp/transcription.hpp, with the inner points below; a Lie-group model (Model::
+// has_discrete_step()) is refused. The defect rows are implicit dynamics in the stage structure
+// (nlp/stage_structure.hpp): each couples x_k, u_k and c_k (stage k) with x_{k+1}.
 //
 // Mesh. N intervals, nodes k = 0..N as for multiple shooting; h_k the length of interval k:
 // fixed T/N; free T/N with T the parameter; per_interval the dt control of interval k. Controls
@@ -30,31 +34,17 @@
 //                      sum_{i=0..d} D_ji X_i - h f(X_j, u_k) = 0,   j = 1..d.
 //                    d = 1 is backward Euler.
 //
-// The NLP, for nx states, nu model controls and np problem parameters:
+// The NLP, for nx states, nu model controls and np problem parameters, as the kit lays it out
+// (c_k = the inner states of interval k, point by point, n_inner * nx entries):
 //
-//   decision vector  [x_0, u_0, c_0, x_1, u_1, c_1, ..., x_{N-1}, u_{N-1}, c_{N-1}, x_N, p]
-//                    u_k = the model's controls, plus "dt" last when the horizon is per_interval;
-//                    c_k = the inner states of interval k, point by point (n_inner * nx entries);
-//                    p = the problem's parameters ("T" when free). Variable blocks "x_k", "u_k",
-//                    "c_k" (absent when empty), "p".
 //   defect rows      hermite_simpson: family "simpson_defect" (N*nx rows, interval by interval),
 //                    then "hermite_midpoint" (N*nx); radau: family "radau_collocation" (N*d*nx,
 //                    interval by interval, point by point). One block per family over
 //                    z = [x_k, u_k, c_k, x_{k+1}, p], instantiated for k = 0..N-1.
-//   dt_per_action    (per_interval horizon with a schedule) rows dt_{k+1} - dt_k = 0 inside each
-//                    span, family "dt_per_action", after the defects.
-//   terms            as multiple shooting: each term is traced once per variant (a node with
-//                    controls, the final node without) over z = [x_k, u_k (k < N), p], one block
-//                    each, instantiated at the mesh nodes of its placement; rows follow, term by
-//                    term, node by node. A running cost L is integrated over interval k by the
-//                    method's quadrature: hermite_simpson h/6 (L_k + 4 L_{k+1/2} + L_{k+1}),
-//                    radau h sum_j b_j L(X_j) (the Radau weights), all at u_k and the stage
-//                    parameters of node k, as a cost block of the term's family over the
-//                    interval's z. Term boxes bound the named variable at the mesh nodes only.
-//   bounds, guess    the Problem's state bounds apply to every state variable (nodes and inner
-//                    points); controls, dt and parameters as multiple shooting. Inner points are
-//                    guessed by linear interpolation of the guesses of the two nodes around them.
-//                    Each guess is finally clipped into its bounds.
+//   running costs    integrated over interval k by the method's quadrature: hermite_simpson
+//                    h/6 (L_k + 4 L_{k+1/2} + L_{k+1}), radau h sum_j b_j L(X_j) (the Radau
+//                    weights), all at u_k and the stage parameters of node k, as a cost block of
+//                    the term's family over the interval's z.
 //
 // Trajectories. trajectories() returns the mesh nodes only (time N+1, x nx x (N+1), u nu x N),
 // the shape multiple shooting gives, so result files look the same. points() returns every
@@ -66,14 +56,13 @@
 #pragma once
 
 #include <memory>
-#include <span>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
-#include "belay/nlp/staged.hpp"
 #include "belay/ocp/transcription.hpp"
+#include "belay/transcriptions/kit.hpp"
 
 namespace belay::transcriptions {
 
@@ -95,62 +84,10 @@ struct RadauScheme {
 // Throws std::invalid_argument for degree < 1 or degree > 10.
 RadauScheme radau_scheme(int degree);
 
-// Where each variable is in the decision vector of a collocation NLP.
-struct CollocationLayout {
-  int intervals = 0;        // N
-  int nx = 0;               // states per point
-  int nu = 0;               // entries of u_k: the model's controls, plus dt if dt_control
-  int nu_model = 0;         // the model's controls
-  int np = 0;               // problem parameters
-  int n_inner = 0;          // inner state points per interval: 1 (hermite_simpson), d - 1 (radau)
-  bool dt_control = false;  // TimeMode::per_interval
-
-  int stride() const { return nx + nu + n_inner * nx; }
-  int x(int k) const { return k * stride(); }                   // x_k, k = 0..N
-  int u(int k) const { return x(k) + nx; }                      // u_k, k = 0..N-1
-  int dt(int k) const { return u(k) + nu_model; }               // dt of interval k
-  int inner(int k, int j) const { return u(k) + nu + j * nx; }  // inner point j of k
-  int p() const { return intervals * stride() + nx; }           // the parameters
-  int n_var() const { return p() + np; }
-};
-
-// Every state point of a solution, in time order.
-struct CollocationPoints {
-  std::vector<double> time;   // size (N * (n_inner + 1) + 1)
-  Eigen::MatrixXd x;          // nx x points
-  std::vector<int> interval;  // the interval of each point (N for the final node)
-  std::vector<bool> node;     // true at mesh nodes
-};
-
-class CollocationDiscretization final : public ocp::Discretization {
- public:
-  CollocationDiscretization(std::unique_ptr<nlp::StagedProblem> nlp, CollocationLayout layout,
-                            std::vector<double> inner_tau, ocp::Horizon horizon, int T_index,
-                            std::vector<std::string> state_names,
-                            std::vector<std::string> control_names,
-                            std::vector<std::string> parameter_names);
-
-  nlp::StagedProblem& nlp() override { return *nlp_; }
-  const nlp::StagedProblem& nlp() const { return *nlp_; }
-  // The mesh nodes. Throws std::invalid_argument if z does not have n_var() entries.
-  ocp::Trajectories trajectories(std::span<const double> z) const override;
-  // Nodes and inner points. Throws like trajectories().
-  CollocationPoints points(std::span<const double> z) const;
-  const CollocationLayout& layout() const { return layout_; }
-  // Local times in (0, 1) of the inner points of an interval.
-  const std::vector<double>& inner_tau() const { return inner_tau_; }
-
- private:
-  std::vector<double> node_times(std::span<const double> z) const;
-  void check_size(std::span<const double> z) const;
-
-  std::unique_ptr<nlp::StagedProblem> nlp_;
-  CollocationLayout layout_;
-  std::vector<double> inner_tau_;
-  ocp::Horizon horizon_;
-  int T_index_;  // index of "T" among the parameters when the horizon is free, else -1
-  std::vector<std::string> state_names_, control_names_, parameter_names_;
-};
+// Where each variable is, and every state point of a solution (kit.hpp).
+using CollocationLayout = NodeLayout;
+using CollocationPoints = NodePoints;
+using CollocationDiscretization = NodeDiscretization;
 
 class DirectCollocation : public ocp::Transcription {
  public:

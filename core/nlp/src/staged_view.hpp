@@ -1,0 +1,52 @@
+// The stage structure of a StagedProblem: its instances placed in stages, evaluated into dense
+// stage blocks with the same compiled functions as the flat view (internal to core/nlp).
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "belay/nlp/stage_structure.hpp"
+#include "belay/nlp/staged.hpp"
+
+namespace belay::nlp {
+
+class StagedView final : public StageStructure {
+ public:
+  // Places every instance of a finalized `problem` with declared stages; null, with the reason
+  // in `why`, if the stages do not partition the variables or an instance fits no stage. Throws
+  // std::logic_error if the problem promised explicit dynamics and the pattern says otherwise.
+  static std::unique_ptr<StagedView> place(StagedProblem& problem, std::string& why);
+
+  int n_stages() const override { return static_cast<int>(stages_.size()); }
+  const StageInfo& stage(int k) const override { return stages_.at(static_cast<std::size_t>(k)); }
+  Range parameters() const override { return params_; }
+  bool explicit_dynamics() const override { return explicit_; }
+
+  bool eval_values(std::span<const double> x, std::vector<StageBlocks>& blocks) override;
+  bool eval_jacobians(std::span<const double> x, std::vector<StageBlocks>& blocks) override;
+  bool eval_hessians(std::span<const double> x, double sigma, std::span<const double> lambda,
+                     std::vector<StageBlocks>& blocks) override;
+
+ private:
+  // One instance of the problem, in its stage.
+  struct Placed {
+    int instance = 0;
+    int stage = 0;
+    bool dynamics = false;  // its rows are dynamics rows of the stage (else stage rows)
+    int row_pos = 0;        // position of its first row in that stage's row list
+    std::vector<int> col;   // the v_k column of each local variable
+  };
+
+  explicit StagedView(StagedProblem& p) : p_(p) {}
+  void check_sizes(const std::vector<StageBlocks>& blocks) const;
+  void check_explicit() const;
+
+  StagedProblem& p_;
+  std::vector<StageInfo> stages_;
+  std::vector<Placed> placed_;
+  Range params_;
+  bool explicit_ = false;
+};
+
+}  // namespace belay::nlp
