@@ -1,5 +1,5 @@
 // bench_rope_biped_id: the rope-biped's inverse-dynamics residual of the paper's
-// OCP (docs/reference/rope_biped_spec.md §2.5),
+// OCP (docs/rope_biped.md §4.2),
 //   tau = RNEA(q, v, a) - J_l^T F_l - J_r^T F_r - J_a^T F_rope,
 // 58 inputs (q 17, v 16, a 16, three 3-D forces), 16 outputs, traced from
 // models/rbd into core/sym. Times per call: the function, its Jacobian with

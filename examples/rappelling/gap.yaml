@@ -1,9 +1,10 @@
-# Rappelling across a gap in the wall (paper eq. 29, spec §4.3), with the authors' code's weights
-# (gamma_pu = 2000, gamma_rho = 1e5); gap_paper_weights.yaml is the paper's preset (2, 100).
+# Rappelling across a gap in the wall (paper eq. 29, docs/rope_biped.md §8.3), with the authors'
+# code's weights (gamma_pu = 2000, gamma_rho = 1e5); gap_paper_weights.yaml is the paper's preset
+# (2, 100).
 # The wall x = 0.15 has no footing for world z in [-2.5, -1.5]: each stance foot adds
 # 0 <= 0.01 (z + 1.5)(z + 2.5) <= 1e4. The cost pulls both feet 4 m down.
 #
-# 70 state nodes (69 intervals): 4104 variables and 4734 constraints (spec §5.2).
+# 70 state nodes (69 intervals): 4104 variables and 4734 constraints (docs/rope_biped.md §9).
 base: rope_biped.yaml
 horizon: {intervals: 69, time: per_interval, dt_bounds: [0.01, 0.08], dt_guess: 0.01}
 schedule:                       # 0-4 D; 2 x (R, D, L, D, F, D) of 5 nodes; 65-69 D

@@ -1,9 +1,10 @@
-# Rappelling by jumping: the paper's Table II (spec §4.1), with the paper's weights
+# Rappelling by jumping: the paper's Table II (docs/rope_biped.md §8.1), with the paper's weights
 # (gamma_pu = gamma_rho = 100: they reproduce the reported 1.74 s and the collapsed fourth jump,
-# spec §8). jump_code_weights.yaml is the authors' code's preset, an overlay of this file.
+# docs/rope_biped.md §11). jump_code_weights.yaml is the authors' code's preset, an overlay of
+# this file.
 #
 # 100 state nodes (99 intervals) x_k = [q (17), v (16)], u_k = [a (16), F_left, F_right, F_rope
-# (3 each), dt]: 5874 variables and 6486 constraints (spec §5.2).
+# (3 each), dt]: 5874 variables and 6486 constraints (docs/rope_biped.md §9).
 base: rope_biped.yaml
 horizon: {intervals: 99, time: per_interval, dt_bounds: [0.01, 0.03], dt_guess: 0.01}
 schedule:                       # nodes 0-9 D, 10-19 F, ..., 70-79 F, 80-98 D; node 99 none
@@ -19,7 +20,7 @@ terms:
   right_cone: {plugin: friction_cone, options: {contact: right, mu: 1.0, at: "action:D:no_final"}}
   left_flight: {plugin: no_force, options: {contact: left, at: "action:F"}}
   right_flight: {plugin: no_force, options: {contact: right, at: "action:F"}}
-  # Cost, summed over all nodes (spec §3.6).
+  # Cost, summed over all nodes (docs/rope_biped.md §6.2).
   velocity:                     # gamma_v |v|^2
     plugin: tracking
     options: {variables: [v], reference: 0, weight: 1}

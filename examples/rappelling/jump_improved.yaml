@@ -14,7 +14,7 @@
 # - No rows at node 0 that the initial state already fixes (the anchor, the feet's plane and
 #   velocity: 11 rows whose Jacobian rows repeat the initial state's).
 # - options/free_initial_bounds.yaml: no variable boxes at node 0, where q_r and w sit exactly on
-#   their bounds (spec §8.1).
+#   their bounds (docs/rope_biped.md §11.1).
 # - options/mumps_workspace.yaml: MUMPS's workspace at its estimate plus 20 %, not 1000 %: the
 #   same iterates, without the page faults (performance only).
 #

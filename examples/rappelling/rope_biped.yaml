@@ -1,8 +1,9 @@
-# What the four rappelling scenarios share (spec §3): the model, the variable boxes of spec §3.5,
-# the initial state and guess of spec §3.7-§3.8 (alpha = 0.3, q_r = 0.3), the inverse-dynamics
-# rows of every interval and the fixed rope anchor. Each scenario is an overlay of this file
-# (`base: rope_biped.yaml`) that adds its schedule, contact terms and cost. Terms are named, so an
-# overlay (or --set terms.NAME.options.KEY=VALUE) reaches one by name; NAME: null removes it.
+# What the four rappelling scenarios share (docs/rope_biped.md §5-§6): the model, the variable
+# boxes of §6.1, the initial state and guess of §6.3-§6.4 (alpha = 0.3, q_r = 0.3), the
+# inverse-dynamics rows of every interval and the fixed rope anchor. Each scenario is an overlay
+# of this file (`base: rope_biped.yaml`) that adds its schedule, contact terms and cost. Terms are
+# named, so an overlay (or --set terms.NAME.options.KEY=VALUE) reaches one by name; NAME: null
+# removes it.
 model: {plugin: rope_biped}
 controls:
   a: {lower: -100, upper: 100}
@@ -17,8 +18,8 @@ guess:                          # x_init at every node, a[2] = -9.8, no forces; 
     value: [0, 0, -9.8, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
             0, 0, 0, 0, 0, 0, 0, 0, 0]
 terms:
-  # The variable boxes of spec §3.5 at every node (as terms, so that an overlay can place them
-  # elsewhere, e.g. not on node 0, which the initial state fixes).
+  # The variable boxes of docs/rope_biped.md §6.1 at every node (as terms, so that an overlay can
+  # place them elsewhere, e.g. not on node 0, which the initial state fixes).
   base_box: {plugin: bounds, options: {variables: ["q[0]", "q[1]", "q[2]"], lower: -10, upper: 10}}
   quaternion_box:
     plugin: bounds

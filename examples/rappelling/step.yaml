@@ -1,8 +1,9 @@
-# Rappelling by stepping: the paper's Table III (spec §4.2), with the authors' code's weights
-# (gamma_v = 0.01): they give the reported 2.90 s and the shrunk last L (spec §8).
+# Rappelling by stepping: the paper's Table III (docs/rope_biped.md §8.2), with the authors' code's
+# weights (gamma_v = 0.01): they give the reported 2.90 s and the shrunk last L
+# (docs/rope_biped.md §11).
 # step_paper_weights.yaml is the paper's preset (gamma_v = 1), an overlay of this file.
 #
-# 75 state nodes (74 intervals): 4399 variables and 5044 constraints (spec §5.2).
+# 75 state nodes (74 intervals): 4399 variables and 5044 constraints (docs/rope_biped.md §9).
 base: rope_biped.yaml
 horizon: {intervals: 74, time: per_interval, dt_bounds: [0.01, 0.08], dt_guess: 0.01}
 schedule:                       # 0-4 D; 3 x (R, D, L, D) of 5 nodes; 65-74 D

@@ -111,7 +111,8 @@ if(TARGET test_replay)
                              BELAY_CLI_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 endif()
 
-# The rappelling scenarios of examples/rappelling: the paper's NLP sizes (Tables II, III; spec §5).
+# The rappelling scenarios of examples/rappelling: the paper's NLP sizes (Tables II, III;
+# docs/rope_biped.md §9).
 set(rappelling ${PROJECT_SOURCE_DIR}/examples/rappelling)
 belay_cli_test(rappelling-jump-size 0 ARGS check ${rappelling}/jump.yaml
   MATCH "variables +5874" "constraints +6486 \\(5203 equalities, 1283 inequalities\\)")

@@ -1,5 +1,6 @@
 // `belay model ... --json`: the numbers the command prints, parsed back and checked against
-// the rope-biped spec's values (§2.3-2.4) and against closed-form dynamics of a small pendulum.
+// the rope-biped's reference values (docs/rope_biped.md §3.2, §3.6) and against closed-form
+// dynamics of a small pendulum.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -57,7 +58,7 @@ TEST_CASE("belay model rope_biped --json at the nominal posture", "[cli][model]"
   CHECK_THAT(foot[1].get<double>(), WithinAbs(0.15, 1e-12));
   CHECK_THAT(foot[2].get<double>(), WithinAbs(0.0, 1e-12));
 
-  // tau = RNEA(q, 0, 0): the spec's non-zero entries, every other entry zero.
+  // tau = RNEA(q, 0, 0): the non-zero entries of docs/rope_biped.md §3.6, every other entry zero.
   const json& tau = j["tau"];
   REQUIRE(tau.size() == 16);
   const std::pair<int, double> nonzero[] = {{2, 608.22}, {4, -31.05},  {8, 98.1},

@@ -1,7 +1,8 @@
 // The rope-biped model (models/rope_biped): variables, the ODE against the Lie-group integration of
 // models/rbd, the inverse dynamics traced into core/sym against the double algorithms on random
-// states, point kinematics against their time derivatives, the spec §2.4 numbers through the
-// model's quantities, every contact term's rows, and loading as plugins.
+// states, point kinematics against their time derivatives, the reference values of
+// docs/rope_biped.md §3.6 through the model's quantities, every contact term's rows, and loading as
+// plugins.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -37,7 +38,7 @@ const models::RopeBiped& robot() {
   return r;
 }
 
-// q_nom of spec §2.4 with the ball-y angle alpha and rope length qr.
+// q_nom of docs/rope_biped.md §3.6 with the ball-y angle alpha and rope length qr.
 Eigen::VectorXd q_nominal(double alpha = 0.3, double qr = 0.3) {
   Eigen::VectorXd q(17);
   q << 0, 0, 0, 0, 0, 0, 1, 0.15, 0, 0.5, 0.15, 0, 0.5, 0, alpha, 0, qr;
@@ -137,7 +138,8 @@ TEST_CASE("rope_biped: variables, bounds, actuation", "[models][rope_biped]") {
 }
 
 TEST_CASE("rope_biped: the ODE is the Lie-group rate of models/rbd", "[models][rope_biped]") {
-  // For a unit quaternion, d/dh integrate(q, v h) at h = 0 is the configuration rate of spec §1:
+  // For a unit quaternion, d/dh integrate(q, v h) at h = 0 is the configuration rate of
+  // docs/rope_biped.md §2:
   // p' = R v_lin, rho' = rho (x) (omega/2, 0), joints' = v_joints.
   std::mt19937 rng(7);
   Traced t;
@@ -202,8 +204,8 @@ TEST_CASE("rope_biped: the Lie-group step is the exact flow for a constant body 
 
 TEST_CASE("rope_biped: traced inverse dynamics equals the double algorithms",
           "[models][rope_biped][sym]") {
-  // tau = RNEA(q, v, a) - sum_c J_c^T F_c (spec §2.5), on random states, with raw (non-unit)
-  // quaternions too: the model does not normalise unless asked.
+  // tau = RNEA(q, v, a) - sum_c J_c^T F_c (docs/rope_biped.md §4.2), on random states, with raw
+  // (non-unit) quaternions too: the model does not normalise unless asked.
   std::mt19937 rng(11);
   Traced t;
   const sym::VectorX tau = robot().tau(t.x, t.u);
@@ -247,7 +249,9 @@ TEST_CASE("rope_biped: point velocities are the time derivatives of point positi
   }
 }
 
-TEST_CASE("rope_biped: spec 2.4 numbers through the model's quantities", "[models][rope_biped]") {
+TEST_CASE("rope_biped: the reference values through the model's quantities",
+          "[models][rope_biped]") {
+  // docs/rope_biped.md §3.6.
   Traced t;
   Eigen::VectorXd xv(33), uv = Eigen::VectorXd::Zero(25);
   xv << q_nominal(), Eigen::VectorXd::Zero(16);
@@ -263,7 +267,8 @@ TEST_CASE("rope_biped: spec 2.4 numbers through the model's quantities", "[model
   CHECK(tau[11] == Approx(98.1).margin(0.01));
   CHECK(tau[13] == Approx(-1.623).margin(0.001));
   CHECK(tau[15] == Approx(9.372).margin(0.001));
-  // Spec §7.6: pulling along the rope with tension T lowers tau_rope by T (the rope can pull).
+  // Pulling along the rope with tension T lowers tau_rope by T, so the rope can pull with
+  // tau_rope <= 0 (docs/rope_biped.md §4.2).
   const Eigen::VectorXd tip = q("anchor_position"), master = q("master_point_position");
   const Eigen::VectorXd axis = (tip - master).normalized();
   uv.segment(22, 3) = 500.0 * axis;

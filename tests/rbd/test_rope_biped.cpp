@@ -1,5 +1,5 @@
-// The rope-biped template model against the numbers of rope_biped_spec.md §2.4
-// (computed there with Pinocchio 3.7), at the two nominal postures.
+// The rope-biped template model against the reference values of docs/rope_biped.md §3.6
+// (computed with Pinocchio 3.7), at the two nominal postures.
 #include <catch2/catch.hpp>
 
 #include <Eigen/Eigenvalues>
@@ -59,7 +59,8 @@ TEST_CASE("rope biped: sizes, joint order, masses, frames", "[rbd][rope_biped]")
   CHECK(m.lower_position_limit()[9] == 0.4);
 }
 
-TEST_CASE("rope biped: spec 2.4 values at the nominal postures", "[rbd][rope_biped]") {
+TEST_CASE("rope biped: reference values at the nominal postures", "[rbd][rope_biped]") {
+  // docs/rope_biped.md §3.6.
   const Model m = build_model_from_urdf_file(rbd_test::rope_biped_path());
   Data<double> d(m);
   const Posture postures[] = {
@@ -109,7 +110,8 @@ TEST_CASE("rope biped: spec 2.4 values at the nominal postures", "[rbd][rope_bip
   }
 }
 
-TEST_CASE("rope biped: mass matrix spectrum (spec 2.1)", "[rbd][rope_biped]") {
+TEST_CASE("rope biped: mass matrix spectrum", "[rbd][rope_biped]") {
+  // docs/rope_biped.md §3.1: the rope bodies' spin inertia (2 x 5e-5) gives the smallest one.
   const Model m = build_model_from_urdf_file(rbd_test::rope_biped_path());
   Data<double> d(m);
   const Eigen::MatrixXd M = crba(m, d, nominal(0.3, 0.3));
@@ -122,8 +124,9 @@ TEST_CASE("rope biped: mass matrix spectrum (spec 2.1)", "[rbd][rope_biped]") {
   CHECK(ev.maxCoeff() < 70);
 }
 
-TEST_CASE("rope biped: moving the right-leg block first in the file leaves q unchanged (spec 2.3)",
+TEST_CASE("rope biped: moving the right-leg block first in the file leaves q unchanged",
           "[rbd][rope_biped]") {
+  // docs/rope_biped.md §3.4: sibling sub-trees are ordered by joint name.
   std::ifstream in(rbd_test::rope_biped_path());
   std::stringstream ss;
   ss << in.rdbuf();

@@ -124,8 +124,9 @@ TEST_CASE("view: visual poses equal rbd's forward kinematics", "[view]") {
       INFO("trial " << trial << ", link " << v.link);
       check_pose(poses[i], rbd::frame_placement(m, reference, f) * v.origin);
     }
-    // and against the rope-biped's kinematics by hand (spec: legs are x, y, z sliders from the
-    // body centre, y offsets +-0.15, z offset -0.5; the rope's second link slides by q[16])
+    // and against the rope-biped's kinematics by hand (docs/rope_biped.md §3.2: legs are x, y, z
+    // sliders from the body centre, y offsets +-0.15, z offset -0.5; the rope's second link slides
+    // by q[16])
     const Eigen::Vector3d p = q.head<3>();
     const Eigen::Matrix3d R = Eigen::Quaterniond(q[6], q[3], q[4], q[5]).toRotationMatrix();
     check_pose(poses[index_of(r, "base_link")], rbd::SE3<double>(R, p));

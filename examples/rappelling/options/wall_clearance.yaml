@@ -1,5 +1,5 @@
 # The body centre and the feet stay on the robot's side of the wall plane x = 0.15 at every node
-# (the paper formulation lets the body pass through it, spec §8).
+# (the paper formulation lets the body pass through it, docs/rope_biped.md §11).
 terms:
   body_clearance:
     plugin: expression

@@ -161,7 +161,8 @@ VectorX FloatingBase::dynamics(const VectorX& x, const VectorX& u) const {
   const rbd::Model& m = *rbd_;
   const int nq_ = nq(), nv_ = nv();
   VectorX dx(nq_ + nv_);
-  // Base: p' = R(rho) v_lin, rho' = rho (x) (omega/2, 0), with R from the raw rho (spec §1).
+  // Base: p' = R(rho) v_lin, rho' = rho (x) (omega/2, 0), with R from the raw rho
+  // (docs/rope_biped.md §2).
   const Eigen::Matrix<Expr, 3, 3> R = rbd::quat_to_matrix<Expr>(x[3], x[4], x[5], x[6]);
   const Vector3X vl(x[nq_], x[nq_ + 1], x[nq_ + 2]);
   dx.head(3) = R * vl;

@@ -1,6 +1,6 @@
 // belay::models contact terms — the constraints that make a FloatingBase robot's inverse dynamics
-// and contacts part of an OCP (the rappelling paper's eqs. 6-17, 22-23, 29; spec §3.3-§3.4). One
-// "term" plugin each, with the plugin's name:
+// and contacts part of an OCP (the rappelling paper's eqs. 6-17, 22-23, 29; docs/rope_biped.md
+// §5). One "term" plugin each, with the plugin's name:
 //
 //   underactuation  tau[j] = 0 for the passive DoF (default: the free-flyer and every joint whose
 //                   URDF effort limit is 0)                                   (eq. 6a / 22)

@@ -1,8 +1,8 @@
 // belay::models::FloatingBase — a floating-base robot from a URDF whose full inverse dynamics
-// enter the OCP as constraints (the formulation of the rope-assisted rappelling paper, spec §1-§2),
-// usable for any URDF with a free-flyer root and point contacts. The "rope_biped" model plugin is
-// this class with the bundled rope-biped URDF and its three contacts; "floating_base" is the same
-// for a URDF given in the config.
+// enter the OCP as constraints (the formulation of the rope-assisted rappelling paper,
+// docs/rope_biped.md §2-§4), usable for any URDF with a free-flyer root and point contacts. The
+// "rope_biped" model plugin is this class with the bundled rope-biped URDF and its three contacts;
+// "floating_base" is the same for a URDF given in the config.
 //
 // Variables (names are vector bases, see ocp::VariableSet):
 //   states    q[0..nq-1], v[0..nv-1]  (Pinocchio layout: q = [base position, quaternion x y z w,
@@ -11,10 +11,10 @@
 //             force in world axes applied at the contact frame's origin, no moment.
 //   The per-interval dt is the horizon's (appended by the problem).
 //
-// Dynamics: a double integrator (v' = a) with the configuration rate of spec §1:
+// Dynamics: a double integrator (v' = a) with the configuration rate of docs/rope_biped.md §2:
 //   p' = R(rho) v_lin,  rho' = rho (x) (omega/2, 0),  joints' = v_joints
 // where R is built from the raw quaternion (no renormalisation, as the paper's code). The forces
-// do not enter the ODE; they act through the inverse-dynamics residual (spec §2.5)
+// do not enter the ODE; they act through the inverse-dynamics residual (docs/rope_biped.md §4.2)
 //   tau(q, v, a, F) = RNEA(q, v, a) - sum_c J_c(q)^T F_c
 // with J_c the linear rows of the LOCAL_WORLD_ALIGNED Jacobian of contact c's frame, which the
 // terms of contact_terms.hpp constrain (under-actuation, torque bounds, contacts).
@@ -122,8 +122,8 @@ class FloatingBase : public ocp::Model {
   std::shared_ptr<const rbd::Model> rbd_;
 };
 
-// The rope-biped of the paper (spec §2), the "rope_biped" model plugin: a FloatingBase with
-// rope_biped_settings() unless the options say otherwise.
+// The rope-biped of the paper (docs/rope_biped.md §3), the "rope_biped" model plugin: a
+// FloatingBase with rope_biped_settings() unless the options say otherwise.
 class RopeBiped : public FloatingBase {
  public:
   RopeBiped();
@@ -131,8 +131,9 @@ class RopeBiped : public FloatingBase {
   static config::Schema schema() { return FloatingBase::schema(); }
 };
 
-// The rope-biped of the paper (spec §2): the bundled URDF (a copy of the spec's), contacts left
-// (left_foot), right (right_foot) and rope (rope_anchor), points anchor, master_point and base.
+// The rope-biped of the paper (docs/rope_biped.md §3): the bundled URDF
+// (models/rope_biped/urdf/rope_biped.urdf), contacts left (left_foot), right (right_foot) and rope
+// (rope_anchor), points anchor, master_point and base.
 FloatingBase::Settings rope_biped_settings();
 // One-line doc of the model plugins ("rope_biped", "floating_base").
 const char* model_doc(std::string_view plugin);
