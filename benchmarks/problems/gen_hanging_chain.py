@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Writes the B4 hanging-chain configs: the base (n = 5) and the n sweep as overlays.
 
-The numbers follow the card (/work/shared/problems/benchmarks.md, B4): p_i(0) = (i L, 0, 0),
+The numbers follow the card (docs/benchmark_problems.md, B4): p_i(0) = (i L, 0, 0),
 v_i(0) = 0, p_e(0) = ((n+1) L, 0, 0), terminal p_e(T) = (0.6 (n+1) L, 0, 0). Run it again after
 changing the card; the YAML files it writes are what the benchmarks use.
 

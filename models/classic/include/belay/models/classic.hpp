@@ -1,4 +1,4 @@
-// belay::models — the classic benchmark models (docs: /work/shared/problems/benchmarks.md B1-B4),
+// belay::models — the classic benchmark models (their cards: docs/benchmark_problems.md B1-B4),
 // usable as C++ classes and as "model" plugins (cart_pole, van_der_pol, brachistochrone,
 // hanging_chain). The dynamics are templated on the scalar (double or sym::Expr): the plugins
 // trace them with symbols, tests and tools evaluate them with doubles.
