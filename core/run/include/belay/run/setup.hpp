@@ -7,15 +7,22 @@
 // plugins through the registry and assembles the ocp::Problem. Any mistake is
 // a config::ConfigError with file, line, key and what was expected.
 //
+// clang-format off
+//   base:          [scenario.yaml, options/extra.yaml]   # optional: overlays, merged in order
 //   model:         {plugin: cart_pole, options: {...}}
-//   horizon:       {intervals: 100, time: fixed, T: 2}        # or free (T, T_bounds) /
-//   per_interval (dt_bounds, dt_guess) schedule:      [{action: D, intervals: 10}, {actions: [D,
-//   F], intervals: 10, repeat: 4}] states:        {q1: {lower: -2, upper: 2, guess: 0}}      #
-//   overrides of the model's bounds and guesses controls:      {u: {lower: -20, upper: 20}} guess:
-//   {states: {from: [...], to: [...]}, controls: {value: [...]}} terms:         [{plugin:
-//   initial_state, options: {...}}, ...] transcription: {plugin: multiple_shooting, options: {}}
+//   horizon:       {intervals: 100, time: fixed, T: 2}
+//                  # or time: free (T, T_bounds), or time: per_interval (dt_bounds, dt_guess,
+//                  # dt_per_action)
+//   schedule:      [{action: D, intervals: 10}, {actions: [D, F], intervals: 10, repeat: 4}]
+//   states:        {q1: {lower: -2, upper: 2, guess: 0}}   # overrides of the model's bounds
+//   controls:      {u: {lower: -20, upper: 20}}            # and guesses
+//   guess:         {states: {from: [...], to: [...]}, controls: {value: [...]}}
+//   terms:         {initial: {plugin: initial_state, options: {...}}, ...}   # or a list
+//   transcription: {plugin: multiple_shooting, options: {}}
 //   integrator:    {plugin: rk4, options: {substeps: 1}}
 //   solver:        {plugin: ipopt, options: {tol: 1.0e-8}}
+//   output:        {...}                                   # free-form: plots, viewer
+// clang-format on
 #pragma once
 
 #include <filesystem>

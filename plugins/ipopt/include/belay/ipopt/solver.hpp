@@ -65,7 +65,7 @@ class OptionError : public std::invalid_argument {
   std::string option_;
 };
 
-// One option registered by Ipopt (for schemas, documentation and `belay inspect`).
+// One option registered by Ipopt (for the plugin's option schema, which `belay plugins` lists).
 struct OptionInfo {
   enum class Type { real, integer, string };
   std::string name;
