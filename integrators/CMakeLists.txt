@@ -1,10 +1,9 @@
 # integrators/: one-step integrators (ocp::Integrator). The symbolic ones live in the library
 # belay::integrators (headers belay/integrators/*.hpp), CVODES (numeric) in belay::cvodes
-# (cvodes/); each is also a run-time plugin of kind "integrator" (one MODULE per integrator, in
-# the sub-folders).
+# (cvodes/); each is also a run-time plugin of kind "integrator": euler and rk4 in one plugin
+# library (plugins/explicit.cpp), cvodes in its own (it needs SUNDIALS).
 belay_add_library(integrators
   SOURCES src/explicit.cpp
   PUBLIC_DEPS belay::ocp)
-add_subdirectory(euler)
-add_subdirectory(rk4)
+belay_add_plugin(belay_plugin_integrators SOURCES plugins/explicit.cpp LIBS belay::integrators)
 add_subdirectory(cvodes)

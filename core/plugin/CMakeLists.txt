@@ -11,6 +11,12 @@ belay_add_library(plugin
   SOURCES src/registry.cpp
   PUBLIC_DEPS belay::config Boost::headers
   PRIVATE_DEPS Boost::filesystem ${CMAKE_DL_LIBS})
+# belay/plugin/version.hpp: the project version, compiled into every plugin's records.
+configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/include/belay/plugin/version.hpp @ONLY)
+target_include_directories(belay_plugin PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/belay/plugin/version.hpp
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/belay/plugin)
 target_compile_definitions(belay_plugin PRIVATE
   BELAY_PLUGIN_BUILD_DIR="${BELAY_PLUGIN_BUILD_DIR}"
   BELAY_PLUGIN_BUILD_ROOT="${PROJECT_BINARY_DIR}"

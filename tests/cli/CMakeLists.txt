@@ -104,9 +104,8 @@ belay_cli_test(model-overflow 2 ARGS model --urdf pendulum.urdf --fixed-base --a
 # belay replay (core/run): re-evaluating a saved result; named terms; dt_per_action.
 belay_add_test(test_replay SOURCES test_replay.cpp LIBS belay::run)
 if(TARGET test_replay)
-  add_dependencies(test_replay belay_model_cart_pole belay_term_initial_state
-                   belay_term_final_state belay_term_regularization belay_plugin_multiple_shooting
-                   belay_plugin_rk4 belay_plugin_ipopt)
+  add_dependencies(test_replay belay_plugin_classic_models belay_plugin_generic_terms
+                   belay_plugin_multiple_shooting belay_plugin_integrators belay_plugin_ipopt)
   target_compile_definitions(test_replay PRIVATE BELAY_TEST_PLUGIN_DIR="${BELAY_PLUGIN_BUILD_DIR}"
                              BELAY_CLI_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 endif()
@@ -177,10 +176,9 @@ if(TARGET test_bench)
                              BELAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                              BELAY_CLI_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
                              BELAY_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/bench")
-  add_dependencies(test_bench belay belay_model_cart_pole belay_model_brachistochrone
-                   belay_model_hanging_chain belay_term_initial_state belay_term_final_state
-                   belay_term_regularization belay_term_min_time belay_plugin_multiple_shooting
-                   belay_plugin_direct_collocation belay_plugin_rk4 belay_plugin_ipopt)
+  add_dependencies(test_bench belay belay_plugin_classic_models belay_plugin_generic_terms
+                   belay_plugin_multiple_shooting belay_plugin_direct_collocation
+                   belay_plugin_integrators belay_plugin_ipopt)
 endif()
 set(sweeps ${PROJECT_SOURCE_DIR}/benchmarks/sweeps)
 belay_cli_test(bench-dry-run 0 ARGS bench ${sweeps}/quick.yaml --dry-run

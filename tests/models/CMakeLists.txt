@@ -1,8 +1,7 @@
 # Tests of the classic models (models/classic) and their plugins.
 belay_add_test(models_classic SOURCES test_classic.cpp LIBS belay::classic_models belay::plugin)
 if(TARGET models_classic)
-  add_dependencies(models_classic belay_model_cart_pole belay_model_van_der_pol belay_model_brachistochrone
-                   belay_model_hanging_chain)
+  add_dependencies(models_classic belay_plugin_classic_models)
   target_compile_definitions(models_classic PRIVATE BELAY_TEST_PLUGIN_DIR="${BELAY_PLUGIN_BUILD_DIR}")
 endif()
 
@@ -10,13 +9,8 @@ endif()
 belay_add_test(models_rope_biped SOURCES test_rope_biped.cpp
   LIBS belay::rope_biped belay::plugin belay::run)
 if(TARGET models_rope_biped)
-  add_dependencies(models_rope_biped belay_model_rope_biped belay_model_floating_base
-                   belay_term_underactuation belay_term_torque_bounds belay_term_rope_pull_only
-                   belay_term_point_fixed belay_term_contact_surface belay_term_no_slip
-                   belay_term_friction_cone belay_term_no_force belay_term_workspace_box
-                   belay_term_initial_state belay_term_tracking belay_term_bounds
-                   belay_term_regularization belay_plugin_multiple_shooting belay_plugin_rk4
-                   belay_plugin_ipopt)
+  add_dependencies(models_rope_biped belay_plugin_rope_biped belay_plugin_generic_terms
+                   belay_plugin_multiple_shooting belay_plugin_integrators belay_plugin_ipopt)
   target_compile_definitions(models_rope_biped PRIVATE
     BELAY_TEST_PLUGIN_DIR="${BELAY_PLUGIN_BUILD_DIR}"
     BELAY_TEST_URDF="${PROJECT_SOURCE_DIR}/models/rope_biped/urdf/rope_biped.urdf"

@@ -8,7 +8,7 @@ if(TARGET belay_plugin_nlopt AND TARGET belay::run)
   target_include_directories(test_nlopt_plugin PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../nlp)
   target_compile_definitions(test_nlopt_plugin PRIVATE
     BELAY_TEST_PLUGIN_DIR="${BELAY_PLUGIN_BUILD_DIR}" BELAY_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  add_dependencies(test_nlopt_plugin belay_plugin_nlopt belay_plugin_ipopt belay_model_van_der_pol
-                   belay_term_initial_state belay_term_expression belay_plugin_multiple_shooting
-                   belay_plugin_rk4 belay_model_cart_pole belay_term_final_state belay_term_regularization)
+  add_dependencies(test_nlopt_plugin belay_plugin_nlopt belay_plugin_ipopt
+                   belay_plugin_classic_models belay_plugin_generic_terms
+                   belay_plugin_multiple_shooting belay_plugin_integrators)
 endif()

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <tuple>
 
 #include "greeter.hpp"
 
@@ -22,6 +23,7 @@ namespace {
 
 const fs::path dir_a = BELAY_TEST_PLUGIN_DIR_A;
 const fs::path dir_b = BELAY_TEST_PLUGIN_DIR_B;
+const fs::path dir_c = BELAY_TEST_PLUGIN_DIR_C;
 
 /// A registry that sees only directory A (and B if asked), never the environment or defaults.
 plugin::Registry registry_a(bool with_b = false) {
@@ -70,6 +72,9 @@ TEST_CASE("the registry lists the plugins of its search path", "[plugin]") {
   CHECK(all[0].doc == "Says hello");
   CHECK(all[0].interface == Greeter::plugin_interface);
   CHECK(all[0].api_version == plugin::api_version());
+  CHECK(all[0].api_version == 2);
+  CHECK(all[0].belay_version == plugin::belay_version());
+  CHECK(all[0].abi_tag == plugin::abi_tag());
   CHECK(all[0].path == dir_a / "libbelay_test_hello.so");
   CHECK(all[0].schema.find("repeat") != nullptr);
   CHECK(all[1].name == "polite");
@@ -83,6 +88,8 @@ TEST_CASE("the registry lists the plugins of its search path", "[plugin]") {
   const auto j = plugin::to_json(all[0]);
   CHECK(j["name"] == "hello");
   CHECK(j["options"][1]["max"] == 5.0);
+  CHECK(j["belay_version"] == plugin::belay_version());
+  CHECK(j["abi_tag"] == plugin::abi_tag());
 }
 
 TEST_CASE("unusable libraries are reported, each with its reason", "[plugin]") {
@@ -94,12 +101,13 @@ TEST_CASE("unusable libraries are reported, each with its reason", "[plugin]") {
     return "(not reported)";
   };
   CHECK(contains(reason("libbelay_test_norecord.so"), "not a belay plugin"));
-  CHECK(contains(reason("libbelay_test_norecord.so"), "belay_plugin_record"));
+  CHECK(contains(reason("libbelay_test_norecord.so"), "exports no 'belay_plugin_records'"));
   CHECK(contains(reason("libbelay_test_broken.so"), "cannot load"));
   CHECK(contains(reason("libbelay_test_broken.so"), "belay_test_symbol_that_does_not_exist"));
   const std::string future = reason("libbelay_test_future.so");
   CHECK(contains(future, "plugin API version 1000"));
-  CHECK(contains(future, "plugin API version " + std::to_string(plugin::api_version())));
+  CHECK(contains(future, "but this is belay " + std::string(plugin::belay_version()) +
+                             ", plugin API version " + std::to_string(plugin::api_version())));
 }
 
 TEST_CASE("a plugin built against another API version is refused, naming both versions",
@@ -110,9 +118,11 @@ TEST_CASE("a plugin built against another API version is refused, naming both ve
   const std::string msg = e.what();
   CHECK(contains(msg, "greeter plugin 'future'"));
   CHECK(contains(msg, (dir_a / "libbelay_test_future.so").string()));
-  CHECK(contains(msg, "built against plugin API version 1000"));
-  CHECK(
-      contains(msg, "this belay uses plugin API version " + std::to_string(plugin::api_version())));
+  CHECK(contains(msg, "greeter plugin 'future' 9.0.0 was built against belay " +
+                          std::string(plugin::belay_version()) + ", plugin API version 1000"));
+  CHECK(contains(msg, "but this is belay " + std::string(plugin::belay_version()) +
+                          ", plugin API version " + std::to_string(plugin::api_version()) +
+                          ", ABI '" + plugin::abi_tag() + "'"));
 
   const auto direct = error_of<plugin::PluginError>([&] {
     (void)const_cast<plugin::Registry&>(registry).load_library(dir_a / "libbelay_test_future.so");
@@ -177,7 +187,9 @@ TEST_CASE("plugins are created with validated options", "[plugin]") {
   SECTION("the wrong interface is refused") {
     const auto e = error_of<plugin::PluginError>(
         [&] { (void)registry.create<OtherInterface>("greeter", "hello"); });
-    CHECK(contains(e.what(), "implements interface 'belay::test::Greeter/1'"));
+    CHECK(contains(e.what(), "greeter plugin 'hello' (" +
+                                 (dir_a / "libbelay_test_hello.so").string() +
+                                 ") implements interface 'belay::test::Greeter/1'"));
     CHECK(contains(e.what(), "'belay::test::Other/1' was requested"));
   }
 }
@@ -216,8 +228,9 @@ TEST_CASE("BELAY_PLUGIN_PATH adds directories to the search path", "[plugin]") {
 TEST_CASE("explicit loading lists every path tried with the loader's message", "[plugin]") {
   auto registry = registry_a();
   CHECK(registry.try_find("greeter", "polite") == nullptr);
-  const auto& info = registry.load_library(dir_b / "libbelay_test_polite.so");
-  CHECK(info.name == "polite");
+  const auto infos = registry.load_library(dir_b / "libbelay_test_polite.so");
+  REQUIRE(infos.size() == 1);
+  CHECK(infos[0].name == "polite");
   CHECK(registry.try_find("greeter", "polite") != nullptr);
 
   const auto missing =
@@ -232,7 +245,7 @@ TEST_CASE("explicit loading lists every path tried with the loader's message", "
 
   const auto norecord =
       error_of<plugin::PluginError>([&] { (void)registry.load_library("belay_test_norecord"); });
-  CHECK(contains(norecord.what(), "exports no 'belay_plugin_record' symbol"));
+  CHECK(contains(norecord.what(), "exports no 'belay_plugin_records' symbol"));
 
   const fs::path fake = fs::temp_directory_path() / "libbelay_fake_plugin.so";
   std::ofstream(fake) << "INPUT(-lc)\n";
@@ -316,4 +329,129 @@ TEST_CASE("stripped plugins (no static symbol table) are found too", "[plugin]")
   }
   std::error_code ec;
   fs::remove_all(extra, ec);
+}
+
+TEST_CASE("the ABI tag names the compiler, the standard library and the C++ standard", "[plugin]") {
+  const std::string tag = plugin::abi_tag();
+  CHECK(tag == BELAY_PLUGIN_ABI_TAG);  // this test is built like libbelay_plugin
+#if defined(__clang__)
+  CHECK(tag.rfind("clang-" + std::to_string(__clang_major__) + ".", 0) == 0);
+#elif defined(__GNUC__)
+  CHECK(tag.rfind("gcc-" + std::to_string(__GNUC__) + "." + std::to_string(__GNUC_MINOR__), 0) ==
+        0);
+#endif
+#if defined(__GLIBCXX__)
+  CHECK(contains(
+      tag, "libstdc++-" + std::to_string(_GLIBCXX_RELEASE) + "." + std::to_string(__GLIBCXX__)));
+#endif
+  CHECK(contains(tag, "c++" + std::to_string(__cplusplus) + "L"));
+  CHECK(std::string(plugin::belay_version()) == BELAY_VERSION);
+  CHECK(plugin::api_version() == BELAY_PLUGIN_API_VERSION);
+}
+
+TEST_CASE("a library may export several plugins, from one or more source files", "[plugin]") {
+  const auto registry = plugin::Registry(plugin::SearchOptions::only({dir_c}));
+  const fs::path lib = dir_c / "libbelay_test_family.so";
+  for (const auto& [name, version, greeting] :
+       {std::tuple{"cheerful", "2.0.0", "Yay, you"}, std::tuple{"grumpy", "2.1.0", "Go away, you"},
+        std::tuple{"sleepy", "2.2.0", "Zzz you"}}) {
+    INFO(name);
+    const auto* info = registry.try_find("greeter", name);
+    REQUIRE(info != nullptr);
+    CHECK(info->path == lib);
+    CHECK(info->version == version);
+    CHECK(registry.create<Greeter>(name)->greet("you") == greeting);
+  }
+  CHECK(registry.find("greeter", "grumpy").doc == "Grumbles");
+
+  // Loading it again explicitly returns the three plugins, without duplicates.
+  auto again = plugin::Registry(plugin::SearchOptions::only({}));
+  const auto infos = again.load_library(lib);
+  REQUIRE(infos.size() == 3);
+  std::vector<std::string> names;
+  for (const auto& i : infos) names.push_back(i.name);
+  std::sort(names.begin(), names.end());
+  CHECK(names == std::vector<std::string>{"cheerful", "grumpy", "sleepy"});
+  CHECK(again.load_library(lib).size() == 3);
+  CHECK(again.list().size() == 3);
+}
+
+TEST_CASE("a library of plugin API version 1 is refused by name", "[plugin]") {
+  const auto registry = plugin::Registry(plugin::SearchOptions::only({dir_c}));
+  const fs::path lib = dir_c / "libbelay_test_legacy.so";
+  const plugin::Problem* problem = nullptr;
+  for (const auto& p : registry.problems())
+    if (p.path == lib) problem = &p;
+  REQUIRE(problem != nullptr);
+  CHECK(problem->kind == "greeter");
+  CHECK(problem->name == "antique");
+  CHECK(problem->incompatible);
+  CHECK(contains(problem->reason,
+                 "greeter plugin 'antique' 0.9.0 was built against plugin API "
+                 "version 1 (which records neither the belay version nor the ABI "
+                 "tag)"));
+  CHECK(contains(problem->reason, "but this is belay " + std::string(plugin::belay_version())));
+
+  const auto e = error_of<plugin::PluginError>([&] { (void)registry.find("greeter", "antique"); });
+  CHECK(contains(e.what(), "greeter plugin 'antique' in " + lib.string() + " is unusable"));
+  CHECK(contains(e.what(), "rebuild the plugin against this belay"));
+}
+
+TEST_CASE("a plugin built against another belay version or ABI is refused, naming both builds",
+          "[plugin]") {
+  const auto registry = plugin::Registry(plugin::SearchOptions::only({dir_c}));
+  const std::string ours = std::string("belay ") + plugin::belay_version() +
+                           ", plugin API version " + std::to_string(plugin::api_version()) +
+                           ", ABI '" + plugin::abi_tag() + "'";
+
+  const auto old = error_of<plugin::PluginError>(
+      [&] { (void)registry.create<Greeter>("greeter", "old_belay"); });
+  const std::string o = old.what();
+  CHECK(contains(o, (dir_c / "libbelay_test_stale_old_belay.so").string()));
+  CHECK(contains(o, "refused, built for another belay version"));
+  CHECK(contains(o,
+                 "greeter plugin 'old_belay' 0.5.0 was built against belay 0.0.1, plugin API "
+                 "version " +
+                     std::to_string(plugin::api_version()) + ", ABI '" + plugin::abi_tag() +
+                     "', but this is " + ours));
+
+  const auto abi = error_of<plugin::PluginError>(
+      [&] { (void)registry.create<Greeter>("greeter", "other_abi"); });
+  const std::string a = abi.what();
+  CHECK(contains(a, (dir_c / "libbelay_test_stale_other_abi.so").string()));
+  CHECK(contains(a, "refused, built for another compiler or standard library (ABI tag)"));
+  CHECK(contains(a, "ABI 'othercc-1.0', but this is " + ours));
+}
+
+TEST_CASE("a plugin of another interface version is refused at create, naming both", "[plugin]") {
+  const fs::path lib = dir_c / "libbelay_test_stale_old_interface.so";
+  {
+    const auto registry = plugin::Registry(plugin::SearchOptions::only({dir_c}));
+    REQUIRE(registry.try_find("greeter", "old_interface") != nullptr);
+    const auto e = error_of<plugin::PluginError>(
+        [&] { (void)registry.create<Greeter>("greeter", "old_interface"); });
+    const std::string msg = e.what();
+    CHECK(contains(msg, "greeter plugin 'old_interface' (" + lib.string() +
+                            ") implements interface 'belay::test::Greeter/0', but "
+                            "'belay::test::Greeter/1' was requested"));
+    CHECK(contains(msg, "'old_interface' 0.5.0 was built against belay " +
+                            std::string(plugin::belay_version())));
+  }
+  // Required interfaces refuse it when scanning (what `belay plugins` uses to show it).
+  auto o = plugin::SearchOptions::only({dir_c});
+  o.interfaces = {{"greeter", Greeter::plugin_interface}};
+  const plugin::Registry registry(o);
+  CHECK(registry.try_find("greeter", "old_interface") == nullptr);
+  CHECK(registry.try_find("greeter", "cheerful") != nullptr);
+  bool refused = false;
+  for (const auto& p : registry.problems())
+    refused = refused || (p.path == lib && p.incompatible &&
+                          contains(p.reason,
+                                   "implements interface 'belay::test::Greeter/0', but "
+                                   "'belay::test::Greeter/1' was requested"));
+  CHECK(refused);
+  const auto e = error_of<plugin::PluginError>(
+      [&] { (void)registry.create<Greeter>("greeter", "old_interface"); });
+  CHECK(contains(e.what(), "greeter plugin 'old_interface' in " + lib.string() + " is unusable"));
+  CHECK(contains(registry.describe(false), lib.string() + ": greeter plugin 'old_interface'"));
 }

@@ -6,7 +6,7 @@ belay_add_test(test_transcriptions
     test_transcription_plugins.cpp
   LIBS belay::integrators belay::multiple_shooting belay::plugin)
 if(TARGET test_transcriptions)
-  add_dependencies(test_transcriptions belay_plugin_euler belay_plugin_rk4 belay_plugin_multiple_shooting)
+  add_dependencies(test_transcriptions belay_plugin_integrators belay_plugin_multiple_shooting)
   target_compile_definitions(test_transcriptions PRIVATE BELAY_TEST_PLUGIN_DIR="${BELAY_PLUGIN_BUILD_DIR}")
 endif()
 
@@ -22,9 +22,7 @@ belay_add_test(test_collocation SOURCES test_collocation.cpp
   LIBS belay::direct_collocation belay::run belay::plugin)
 if(TARGET test_collocation)
   add_dependencies(test_collocation belay_plugin_direct_collocation belay_plugin_multiple_shooting
-                   belay_plugin_rk4 belay_model_cart_pole belay_model_brachistochrone
-                   belay_term_initial_state belay_term_final_state belay_term_regularization
-                   belay_term_min_time)
+                   belay_plugin_integrators belay_plugin_classic_models belay_plugin_generic_terms)
   target_compile_definitions(test_collocation PRIVATE
     BELAY_TEST_PLUGIN_DIR="${BELAY_PLUGIN_BUILD_DIR}" BELAY_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   if(TARGET belay_plugin_ipopt)
@@ -39,9 +37,8 @@ belay_add_test(test_cvodes SOURCES test_cvodes.cpp
   LIBS belay::cvodes belay::integrators belay::multiple_shooting belay::classic_models belay::run
        belay::plugin)
 if(TARGET test_cvodes)
-  add_dependencies(test_cvodes belay_plugin_cvodes belay_plugin_multiple_shooting belay_plugin_rk4
-                   belay_model_van_der_pol belay_model_hanging_chain belay_term_initial_state
-                   belay_term_final_state belay_term_regularization belay_term_expression)
+  add_dependencies(test_cvodes belay_plugin_cvodes belay_plugin_multiple_shooting
+                   belay_plugin_integrators belay_plugin_classic_models belay_plugin_generic_terms)
   target_compile_definitions(test_cvodes PRIVATE
     BELAY_TEST_PLUGIN_DIR="${BELAY_PLUGIN_BUILD_DIR}" BELAY_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   if(TARGET belay_plugin_ipopt)

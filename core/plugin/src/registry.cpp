@@ -36,6 +36,14 @@ int api_version() {
   return BELAY_PLUGIN_API_VERSION;
 }
 
+const char* belay_version() {
+  return BELAY_VERSION;
+}
+
+const char* abi_tag() {
+  return BELAY_PLUGIN_ABI_TAG;
+}
+
 PluginError::~PluginError() = default;
 
 namespace {
@@ -92,6 +100,50 @@ bool is_plugin_file_name(const fs::path& p) {
   return name.size() > 6 && name.rfind("lib", 0) == 0 && name.substr(name.size() - 3) == ".so";
 }
 
+std::string text(const char* s) {
+  return s ? s : "";
+}
+
+/// What a plugin was built against (or this belay is).
+struct Build {
+  int api = 0;
+  std::string belay;  ///< empty: not recorded (API version 1)
+  std::string abi;
+};
+
+Build own_build() {
+  return {api_version(), belay_version(), abi_tag()};
+}
+
+std::string describe_build(const Build& b) {
+  if (b.belay.empty())
+    return "plugin API version " + std::to_string(b.api) +
+           " (which records neither the belay version nor the ABI tag)";
+  return "belay " + b.belay + ", plugin API version " + std::to_string(b.api) + ", ABI '" + b.abi +
+         "'";
+}
+
+/// "<kind> plugin '<name>' <version> was built against <theirs>, but this is <ours>".
+std::string built_against(const RecordHeader& h, const Build& theirs) {
+  std::string version = text(h.version);
+  return text(h.kind) + " plugin '" + text(h.name) + "'" + (version.empty() ? "" : " " + version) +
+         " was built against " + describe_build(theirs) + ", but this is " +
+         describe_build(own_build());
+}
+
+std::string refusal(const RecordHeader& h, const Build& theirs, const std::string& what) {
+  return "refused, built for " + what + ": " + built_against(h, theirs) +
+         "; rebuild the plugin against this belay";
+}
+
+std::string interface_refusal(const RecordHeader& h, const Build& theirs, const fs::path& path,
+                              const std::string& theirs_interface,
+                              const std::string& wanted_interface) {
+  return text(h.kind) + " plugin '" + text(h.name) + "' (" + path.string() +
+         ") implements interface '" + theirs_interface + "', but '" + wanted_interface +
+         "' was requested: " + built_against(h, theirs) + "; rebuild the plugin against this belay";
+}
+
 struct Loaded {
   std::shared_ptr<boost::dll::shared_library> library;
   const Record* record = nullptr;
@@ -142,78 +194,152 @@ struct Registry::Impl {
       for (const auto& d : default_directories()) add(d, "default");
   }
 
-  /// Opens one library; returns its plugin or records a problem (and returns nullptr).
-  /// With `errors`, problems are also thrown as PluginError.
-  const Loaded* open(const fs::path& path, bool throw_on_error) {
-    auto fail = [&](std::string reason, std::string kind = {},
-                    std::string name = {}) -> const Loaded* {
-      Problem p{path, std::move(reason), std::move(kind), std::move(name)};
+  /// Opens one library and adds its usable plugins; records a problem for the library or for each
+  /// refused plugin. With `throw_on_error`, the first problem is thrown as a PluginError instead.
+  std::vector<const Loaded*> open(const fs::path& path, bool throw_on_error) {
+    std::vector<const Loaded*> added;
+    auto fail = [&](std::string reason, std::string kind = {}, std::string name = {},
+                    bool incompatible = false) {
+      Problem p{path, std::move(reason), std::move(kind), std::move(name), incompatible};
       if (throw_on_error) throw PluginError(p.path.string() + ": " + p.reason);
       problems.push_back(std::move(p));
-      return nullptr;
     };
     const std::string no_record = std::string("not a belay plugin: the library exports no '") +
-                                  record_symbol +
+                                  records_symbol +
                                   "' symbol (a plugin declares itself with BELAY_PLUGIN)";
     // Check the symbol table before running any code of the library. Boost.DLL reads the static
     // symbol table (.symtab), which `strip` removes: without one, the check is done after loading.
     try {
       boost::dll::library_info info(boost::dll::fs::path(path.string()));
       const auto symbols = info.symbols();
-      if (!symbols.empty() &&
-          std::find(symbols.begin(), symbols.end(), record_symbol) == symbols.end())
-        return fail(no_record);
+      auto has = [&](const char* s) {
+        return std::find(symbols.begin(), symbols.end(), s) != symbols.end();
+      };
+      if (!symbols.empty() && !has(records_symbol) && !has(legacy_record_symbol)) {
+        fail(no_record);
+        return added;
+      }
     } catch (const std::exception& e) {
-      return fail(std::string("not a loadable shared library (") + e.what() + ")");
+      fail(std::string("not a loadable shared library (") + e.what() + ")");
+      return added;
     }
     auto library = std::make_shared<boost::dll::shared_library>();
     try {
       library->load(boost::dll::fs::path(path.string()),
                     boost::dll::load_mode::rtld_now | boost::dll::load_mode::rtld_local);
     } catch (const std::exception& e) {
-      return fail("cannot load: " + loader_message(e));
+      fail("cannot load: " + loader_message(e));
+      return added;
     }
-    if (!library->has(record_symbol)) return fail(no_record);
-    const Record* record = nullptr;
-    try {
-      record = library->get_alias<const Record*()>(record_symbol)();
-    } catch (const std::exception& e) {
-      return fail(std::string("cannot read the plugin record: ") + e.what());
-    }
-    if (!record) return fail("the plugin record function returned null");
-    const std::string kind = record->kind ? record->kind : "";
-    const std::string name = record->name ? record->name : "";
-    if (record->api_version != api_version())
-      return fail("built against plugin API version " + std::to_string(record->api_version) +
-                      ", but this belay uses plugin API version " + std::to_string(api_version()) +
-                      "; rebuild the plugin against this belay",
-                  kind, name);
-    if (kind.empty() || name.empty()) return fail("the plugin record has an empty kind or name");
-    for (const auto& other : plugins) {
-      if (other.info.kind == kind && other.info.name == name)
-        return fail(kind + " plugin '" + name + "' is already provided by " +
-                        other.info.path.string() + " (earlier in the search path); ignored",
-                    kind, name);
-    }
-    Loaded loaded;
-    loaded.library = std::move(library);
-    loaded.record = record;
-    loaded.info.kind = kind;
-    loaded.info.name = name;
-    loaded.info.version = record->version ? record->version : "";
-    loaded.info.doc = record->doc ? record->doc : "";
-    loaded.info.interface = record->interface ? record->interface : "";
-    loaded.info.api_version = record->api_version;
-    loaded.info.path = path;
-    if (record->schema) {
-      try {
-        loaded.info.schema = record->schema();
-      } catch (const std::exception& e) {
-        return fail(std::string("the plugin's options schema is invalid: ") + e.what(), kind, name);
+    // dlsym() also searches the library's dependencies; none of belay's libraries defines these
+    // symbols, so a hit is the plugin's own.
+    if (!library->has(records_symbol)) {
+      if (library->has(legacy_record_symbol)) {
+        // API version 1: one Record, through a Boost.DLL alias; only its frozen header is read.
+        const RecordHeader* header = nullptr;
+        try {
+          header = library->get_alias<const RecordHeader*()>(legacy_record_symbol)();
+        } catch (const std::exception& e) {
+          fail(std::string("cannot read the plugin record: ") + e.what());
+          return added;
+        }
+        if (!header) {
+          fail("the plugin record function returned null");
+          return added;
+        }
+        const Build theirs{header->api_version, "", ""};
+        fail(refusal(*header, theirs, "another plugin API version"), text(header->kind),
+             text(header->name), true);
+        return added;
       }
+      fail(no_record);
+      return added;
     }
-    plugins.push_back(std::move(loaded));
-    return &plugins.back();
+    const RecordList* list = nullptr;
+    try {
+      list = library->get<const RecordList*()>(records_symbol)();
+    } catch (const std::exception& e) {
+      fail(std::string("cannot read the plugin records: ") + e.what());
+      return added;
+    }
+    if (!list || list->count == 0 || !list->records) {
+      fail("the library exports '" + std::string(records_symbol) + "' but no plugin record");
+      return added;
+    }
+    for (std::size_t i = 0; i < list->count; ++i) {
+      const Record* record = list->records[i];
+      if (!record) {
+        fail("plugin record " + std::to_string(i) + " is null");
+        continue;
+      }
+      const RecordHeader header{record->api_version, record->kind, record->name, record->version};
+      const std::string kind = text(record->kind);
+      const std::string name = text(record->name);
+      // belay_version and abi_tag are frozen from API version 2 on; there is no version 0 or 1
+      // with this symbol.
+      const Build theirs{record->api_version,
+                         record->api_version >= 2 ? text(record->belay_version) : "",
+                         record->api_version >= 2 ? text(record->abi_tag) : ""};
+      const Build ours = own_build();
+      if (theirs.api != ours.api) {
+        fail(refusal(header, theirs, "another plugin API version"), kind, name, true);
+        continue;
+      }
+      if (theirs.belay != ours.belay) {
+        fail(refusal(header, theirs, "another belay version"), kind, name, true);
+        continue;
+      }
+      if (theirs.abi != ours.abi) {
+        fail(refusal(header, theirs, "another compiler or standard library (ABI tag)"), kind, name,
+             true);
+        continue;
+      }
+      if (kind.empty() || name.empty()) {
+        fail("plugin record " + std::to_string(i) + " has an empty kind or name", kind, name);
+        continue;
+      }
+      const std::string interface = text(record->interface);
+      const auto required =
+          std::find_if(options.interfaces.begin(), options.interfaces.end(),
+                       [&](const auto& ki) { return ki.first == kind && ki.second != interface; });
+      if (required != options.interfaces.end()) {
+        fail(interface_refusal(header, theirs, path, interface, required->second), kind, name,
+             true);
+        continue;
+      }
+      const Loaded* other = nullptr;
+      for (const auto& p : plugins)
+        if (p.info.kind == kind && p.info.name == name) other = &p;
+      if (other) {
+        fail(kind + " plugin '" + name + "' is already provided by " + other->info.path.string() +
+                 (other->info.path == path ? "" : " (earlier in the search path)") + "; ignored",
+             kind, name);
+        continue;
+      }
+      Loaded loaded;
+      loaded.library = library;
+      loaded.record = record;
+      loaded.info.kind = kind;
+      loaded.info.name = name;
+      loaded.info.version = text(record->version);
+      loaded.info.doc = text(record->doc);
+      loaded.info.interface = interface;
+      loaded.info.api_version = record->api_version;
+      loaded.info.belay_version = theirs.belay;
+      loaded.info.abi_tag = theirs.abi;
+      loaded.info.path = path;
+      if (record->schema) {
+        try {
+          loaded.info.schema = record->schema();
+        } catch (const std::exception& e) {
+          fail(std::string("the plugin's options schema is invalid: ") + e.what(), kind, name);
+          continue;
+        }
+      }
+      plugins.push_back(std::move(loaded));
+      added.push_back(&plugins.back());
+    }
+    return added;
   }
 
   void scan() {
@@ -257,8 +383,7 @@ struct Registry::Impl {
     std::string msg;
     bool wrong_version = false;
     for (const auto& pr : problems) {
-      if (pr.kind == kind && pr.name == name &&
-          pr.reason.find("API version") != std::string::npos) {
+      if (pr.kind == kind && pr.name == name && pr.incompatible) {
         msg = std::string(kind) + " plugin '" + std::string(name) + "' in " + pr.path.string() +
               " is unusable: " + pr.reason;
         wrong_version = true;
@@ -381,7 +506,7 @@ const PluginInfo& Registry::find(std::string_view kind, std::string_view name) c
   return impl_->find(kind, name).info;
 }
 
-const PluginInfo& Registry::load_library(const fs::path& file_or_name) {
+std::vector<PluginInfo> Registry::load_library(const fs::path& file_or_name) {
   std::vector<fs::path> candidates;
   const std::string text = file_or_name.string();
   if (text.find('/') != std::string::npos) {
@@ -400,12 +525,15 @@ const PluginInfo& Registry::load_library(const fs::path& file_or_name) {
       continue;
     }
     const fs::path n = normal(c);
+    std::vector<PluginInfo> known;
     for (const auto& p : impl_->plugins)
-      if (normal(p.info.path) == n) return p.info;
+      if (normal(p.info.path) == n) known.push_back(p.info);
+    if (!known.empty()) return known;
     try {
-      const Loaded* l = impl_->open(c, true);
+      std::vector<PluginInfo> out;
+      for (const Loaded* l : impl_->open(c, true)) out.push_back(l->info);
       impl_->seen.insert(n);
-      return l->info;
+      return out;
     } catch (const PluginError& e) {
       tried += "\n    " + std::string(e.what());
     }
@@ -421,9 +549,10 @@ std::shared_ptr<void> Registry::create_erased(std::string_view kind, std::string
                                               std::string_view key_path) const {
   const Loaded& p = impl_->find(kind, name);
   if (p.info.interface != interface)
-    throw PluginError(std::string(kind) + " plugin '" + std::string(name) + "' (" +
-                      p.info.path.string() + ") implements interface '" + p.info.interface +
-                      "', but '" + std::string(interface) + "' was requested");
+    throw PluginError(interface_refusal(
+        RecordHeader{p.info.api_version, p.record->kind, p.record->name, p.record->version},
+        Build{p.info.api_version, p.info.belay_version, p.info.abi_tag}, p.info.path,
+        p.info.interface, std::string(interface)));
   const config::Options validated = config::validate(options, p.info.schema, key_path);
   std::shared_ptr<void> object;
   try {
@@ -460,10 +589,16 @@ std::string Registry::describe(bool with_options) const {
 }
 
 nlohmann::json to_json(const PluginInfo& info) {
-  return nlohmann::json{{"kind", info.kind},           {"name", info.name},
-                        {"version", info.version},     {"doc", info.doc},
-                        {"interface", info.interface}, {"api_version", info.api_version},
-                        {"path", info.path.string()},  {"options", config::to_json(info.schema)}};
+  return nlohmann::json{{"kind", info.kind},
+                        {"name", info.name},
+                        {"version", info.version},
+                        {"doc", info.doc},
+                        {"interface", info.interface},
+                        {"api_version", info.api_version},
+                        {"belay_version", info.belay_version},
+                        {"abi_tag", info.abi_tag},
+                        {"path", info.path.string()},
+                        {"options", config::to_json(info.schema)}};
 }
 
 }  // namespace belay::plugin

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json_fwd.hpp>
@@ -32,16 +33,21 @@ struct PluginInfo {
   std::string doc;
   std::string interface;
   int api_version = 0;
+  std::string belay_version;   ///< the belay the plugin was built against (= belay_version())
+  std::string abi_tag;         ///< its compiler's ABI tag (= abi_tag())
   std::filesystem::path path;  ///< the library
   config::Schema schema;
 };
 
-/// A library that was looked at but is not usable, and why.
+/// A library (or one plugin of a library) that was looked at but is not usable, and why.
 struct Problem {
   std::filesystem::path path;
   std::string reason;
   std::string kind;  ///< known when the library has a record (e.g. wrong API version)
   std::string name;
+  /// The plugin was refused as built against another plugin API version, belay version, ABI or
+  /// interface version (it needs a rebuild); find() then names it instead of "no such plugin".
+  bool incompatible = false;
 };
 
 /// Where to look for plugins.
@@ -54,16 +60,28 @@ struct SearchOptions {
   /// <dir of libbelay_plugin>/belay/plugins and the install prefix's lib/belay/plugins.
   bool use_default_directories = true;
 
+  /// Interfaces required of plugins by kind ({"model", ocp::Model::plugin_interface}, ...): a
+  /// plugin of such a kind that implements another interface (e.g. an older version of it) is
+  /// refused when scanned, and reported in problems(). create<T>() checks T's name in any case;
+  /// this makes listings (`belay plugins`) show the mismatch too.
+  std::vector<std::pair<std::string, std::string>> interfaces;
+
   /// Exactly these directories: no environment variable, no default directories (tests,
   /// sandboxes, an application that ships its plugins).
   static SearchOptions only(std::vector<std::filesystem::path> dirs) {
-    return {std::move(dirs), false, false};
+    SearchOptions o;
+    o.directories = std::move(dirs);
+    o.use_environment = false;
+    o.use_default_directories = false;
+    return o;
   }
 };
 
-/// Finds plugins: every lib*.so in the search directories that exports `belay_plugin_record`
+/// Finds plugins: every lib*.so in the search directories that exports `belay_plugin_records`
 /// (looked up in the symbol table before the library is loaded; in stripped libraries, after) is
-/// loaded and its Record read.
+/// loaded and all its Records read. A Record built against another plugin API version, belay
+/// version or ABI tag is refused (problems()) with a message naming the plugin, its library, its
+/// version and both builds; so is a library of API version 1 (symbol `belay_plugin_record`).
 /// When two libraries provide the same kind and name, the first in search order wins and the
 /// other is reported in problems(). Libraries stay loaded while the registry, or any object one
 /// of their plugins created, is alive.
@@ -92,8 +110,8 @@ class Registry {
   [[nodiscard]] std::vector<PluginInfo> list(std::string_view kind = {}) const;
   /// Kinds of the known plugins, sorted.
   [[nodiscard]] std::vector<std::string> kinds() const;
-  /// Libraries that were skipped: not loadable (with the loader's message), no record symbol,
-  /// wrong API version, duplicate kind+name.
+  /// Libraries or plugins that were skipped: not loadable (with the loader's message), no record
+  /// symbol, another API version / belay version / ABI tag / interface, duplicate kind+name.
   [[nodiscard]] const std::vector<Problem>& problems() const;
 
   [[nodiscard]] const PluginInfo* try_find(std::string_view kind, std::string_view name) const;
@@ -103,10 +121,10 @@ class Registry {
   [[nodiscard]] const PluginInfo& find(std::string_view kind, std::string_view name) const;
 
   /// Loads one library explicitly, by path (if it contains a '/') or by name, looked up as
-  /// <dir>/<name> and <dir>/lib<name>.so in every search directory. Throws a PluginError listing
-  /// every path tried with the loader's message, or saying that the library has no record or the
-  /// wrong API version.
-  const PluginInfo& load_library(const std::filesystem::path& file_or_name);
+  /// <dir>/<name> and <dir>/lib<name>.so in every search directory, and returns its plugins.
+  /// Throws a PluginError listing every path tried with the loader's message, or saying that the
+  /// library has no record or why a plugin of it is refused.
+  std::vector<PluginInfo> load_library(const std::filesystem::path& file_or_name);
 
   /// Creates a plugin object. The options (a map, or null for all defaults) are validated against
   /// the plugin's schema; errors are config::ConfigError with locations and full key paths
@@ -148,8 +166,8 @@ class Registry {
   std::unique_ptr<Impl> impl_;
 };
 
-/// JSON of a plugin's description (kind, name, version, doc, interface, api_version, path,
-/// options).
+/// JSON of a plugin's description (kind, name, version, doc, interface, api_version,
+/// belay_version, abi_tag, path, options).
 [[nodiscard]] nlohmann::json to_json(const PluginInfo& info);
 
 }  // namespace belay::plugin
