@@ -42,3 +42,11 @@ if(TARGET test_plugin)
     BELAY_TEST_PLUGIN_DIR_A="${dir_a}" BELAY_TEST_PLUGIN_DIR_B="${dir_b}"
     BELAY_TEST_PLUGIN_DIR_C="${dir_c}")
 endif()
+
+# scripts/check-plugin-abi: the tree's lock is current, and the script fails on an interface change
+# without a version bump (on a scratch copy).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME plugin:check-plugin-abi
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_plugin_abi_test.sh ${PROJECT_SOURCE_DIR})
+endif()
