@@ -1,9 +1,12 @@
 # belay_add_plugin(<target> SOURCES ... [LIBS ...] [OUTPUT_DIRECTORY dir] [INSTALL_DESTINATION dir] [NO_INSTALL])
 #
-# A belay plugin: a MODULE library lib<target>.so linking belay::plugin, with hidden symbols except
-# its record (BELAY_PLUGIN), built into BELAY_PLUGIN_BUILD_DIR (or OUTPUT_DIRECTORY) and installed
-# into BELAY_PLUGIN_INSTALL_DIR (lib/belay/plugins, or INSTALL_DESTINATION) unless NO_INSTALL.
+# A belay plugin library: a MODULE library lib<target>.so linking belay::plugin, with hidden symbols
+# except its list of records (every BELAY_PLUGIN of its sources: one library may hold several
+# plugins), built into BELAY_PLUGIN_BUILD_DIR (or OUTPUT_DIRECTORY) and installed into
+# BELAY_PLUGIN_INSTALL_DIR (lib/belay/plugins, or INSTALL_DESTINATION) unless NO_INSTALL.
 # Used inside belay's build and, installed next to belayConfig.cmake, by external plugin projects.
+# Build it with the compiler, standard library and C++ standard belay was built with: the records
+# carry an ABI tag of them, and belay refuses a plugin whose tag differs from its own.
 if(NOT DEFINED BELAY_PLUGIN_INSTALL_DIR)
   include(GNUInstallDirs)
   set(BELAY_PLUGIN_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/belay/plugins")
@@ -23,6 +26,7 @@ function(belay_add_plugin target)
   endif()
   add_library(${target} MODULE ${ARG_SOURCES})
   target_link_libraries(${target} PRIVATE belay::plugin ${ARG_LIBS})
+  target_compile_features(${target} PRIVATE cxx_std_20)
   if(TARGET belay_warnings)
     target_link_libraries(${target} PRIVATE belay_warnings)
   endif()

@@ -275,11 +275,9 @@ struct Registry::Impl {
       const RecordHeader header{record->api_version, record->kind, record->name, record->version};
       const std::string kind = text(record->kind);
       const std::string name = text(record->name);
-      // belay_version and abi_tag are frozen from API version 2 on; there is no version 0 or 1
-      // with this symbol.
-      const Build theirs{record->api_version,
-                         record->api_version >= 2 ? text(record->belay_version) : "",
-                         record->api_version >= 2 ? text(record->abi_tag) : ""};
+      // belay_version and abi_tag are frozen from API version 2 on, which introduced this
+      // symbol: every record reached through it has them.
+      const Build theirs{record->api_version, text(record->belay_version), text(record->abi_tag)};
       const Build ours = own_build();
       if (theirs.api != ours.api) {
         fail(refusal(header, theirs, "another plugin API version"), kind, name, true);
