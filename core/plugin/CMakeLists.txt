@@ -27,3 +27,15 @@ target_compile_definitions(belay_plugin PRIVATE
 # belayConfig.cmake can include(${CMAKE_CURRENT_LIST_DIR}/BelayPlugin.cmake)).
 include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/BelayPlugin.cmake)
 install(FILES cmake/BelayPlugin.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/belay)
+
+# Until plugin API version 2 every plugin had its own library; an existing build tree still holds
+# those (libbelay_model_cart_pole.so, ...), which every scan would report as refused, API 1
+# libraries. They are not built any more: remove them.
+file(GLOB belay_stale_plugins LIST_DIRECTORIES false
+     "${BELAY_PLUGIN_BUILD_DIR}/libbelay_model_*.so" "${BELAY_PLUGIN_BUILD_DIR}/libbelay_term_*.so"
+     "${BELAY_PLUGIN_BUILD_DIR}/libbelay_plugin_euler.so"
+     "${BELAY_PLUGIN_BUILD_DIR}/libbelay_plugin_rk4.so")
+if(belay_stale_plugins)
+  file(REMOVE ${belay_stale_plugins})
+  message(STATUS "Removed plugin libraries of the one-library-per-plugin layout: ${belay_stale_plugins}")
+endif()
