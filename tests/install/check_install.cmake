@@ -122,8 +122,8 @@ if(solve_rc EQUAL 0)
 endif()
 expect_in("stale interface"
   "libexternal_double_integrator_old.so) implements interface 'belay::ocp::Model/0', but 'belay::ocp::Model/"
-  "'double_integrator' 3.1.4 was built against belay ${BELAY_VERSION}"
-  "but this is belay ${BELAY_VERSION}")
+  "'double_integrator' 3.1.4 was built against belay ${BELAY_VERSION}, plugin API version ${BELAY_PLUGIN_API_VERSION},"
+  "(the same as this belay); rebuild the plugin against this belay's headers")
 
 # `belay plugins` lists the refused library with the reason.
 execute_process(

@@ -435,7 +435,9 @@ TEST_CASE("a plugin of another interface version is refused at create, naming bo
                             ") implements interface 'belay::test::Greeter/0', but "
                             "'belay::test::Greeter/1' was requested"));
     CHECK(contains(msg, "'old_interface' 0.5.0 was built against belay " +
-                            std::string(plugin::belay_version())));
+                            std::string(plugin::belay_version()) + ", plugin API version " +
+                            std::to_string(plugin::api_version()) + ", ABI '" + plugin::abi_tag() +
+                            "' (the same as this belay)"));
   }
   // Required interfaces refuse it when scanning (what `belay plugins` uses to show it).
   auto o = plugin::SearchOptions::only({dir_c});

@@ -125,10 +125,12 @@ std::string describe_build(const Build& b) {
 
 /// "<kind> plugin '<name>' <version> was built against <theirs>, but this is <ours>".
 std::string built_against(const RecordHeader& h, const Build& theirs) {
-  std::string version = text(h.version);
+  const std::string version = text(h.version);
+  const Build ours = own_build();
+  const bool same = theirs.api == ours.api && theirs.belay == ours.belay && theirs.abi == ours.abi;
   return text(h.kind) + " plugin '" + text(h.name) + "'" + (version.empty() ? "" : " " + version) +
-         " was built against " + describe_build(theirs) + ", but this is " +
-         describe_build(own_build());
+         " was built against " + describe_build(theirs) +
+         (same ? " (the same as this belay)" : ", but this is " + describe_build(ours));
 }
 
 std::string refusal(const RecordHeader& h, const Build& theirs, const std::string& what) {
@@ -141,7 +143,8 @@ std::string interface_refusal(const RecordHeader& h, const Build& theirs, const 
                               const std::string& wanted_interface) {
   return text(h.kind) + " plugin '" + text(h.name) + "' (" + path.string() +
          ") implements interface '" + theirs_interface + "', but '" + wanted_interface +
-         "' was requested: " + built_against(h, theirs) + "; rebuild the plugin against this belay";
+         "' was requested: " + built_against(h, theirs) +
+         "; rebuild the plugin against this belay's headers";
 }
 
 struct Loaded {

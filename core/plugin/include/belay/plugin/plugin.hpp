@@ -54,7 +54,7 @@
 #define BELAY_PLUGIN_STRINGIFY(x) BELAY_PLUGIN_STRINGIFY_(x)
 
 // The ABI tag: "<compiler>-<version> <standard library>-<version> c++<__cplusplus>", e.g.
-// "gcc-12.2.0 libstdc++-12.20220819-cxx11abi c++202002L". Expanded where it is used, so a plugin
+// "gcc-12.2.0 libstdc++-12.20220819-cxx11abi1 c++202002L". Expanded where it is used, so a plugin
 // records its own compiler's tag and libbelay_plugin its own.
 #if defined(__clang__)
 #define BELAY_PLUGIN_COMPILER_TAG                                              \
