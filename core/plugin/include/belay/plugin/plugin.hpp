@@ -23,6 +23,8 @@
 //     __cplusplus; std::string, std::shared_ptr and vtables cross the library boundary.
 // On top of these, each interface's name (e.g. "belay::ocp::Model/2") is checked when an object is
 // created, so that an interface change is caught even between builds of one version.
+// scripts/check-plugin-abi (CI) fails when this header, an interface header or a header they
+// include changes while neither BELAY_PLUGIN_API_VERSION nor an interface name does.
 #pragma once
 
 #include <boost/dll/alias.hpp>
