@@ -9,6 +9,7 @@ belay_add_library(config
     src/node.cpp
     src/options.cpp
     src/schema.cpp
+    src/suggest.cpp
     src/load.cpp
     src/json.cpp
   PUBLIC_DEPS nlohmann_json::nlohmann_json

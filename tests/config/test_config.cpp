@@ -461,3 +461,28 @@ TEST_CASE("YAML text of a document parses back to the same document", "[config]"
   CHECK(cfg::parse(text).same_value(doc));
   CHECK(contains(problem_schema().describe(), "intervals (int, default 20)"));
 }
+
+TEST_CASE("suggest: edit distance and did-you-mean", "[config][suggest]") {
+  CHECK(cfg::edit_distance("", "") == 0);
+  CHECK(cfg::edit_distance("abc", "") == 3);
+  CHECK(cfg::edit_distance("kitten", "sitting") == 3);
+  CHECK(cfg::edit_distance("wieght", "weight") == 2);
+  CHECK(cfg::edit_distance("rk5", "rk4") == 1);
+
+  const std::vector<std::string> keys{"weight", "target", "reference", "at"};
+  CHECK(cfg::suggestions("wieght", keys) == std::vector<std::string>{"weight"});
+  CHECK(cfg::suggestions("colour", keys).empty());
+  CHECK(cfg::did_you_mean("wieght", keys) == "; did you mean 'weight'?");
+  CHECK(cfg::did_you_mean("colour", keys).empty());
+  // Short names allow one edit only.
+  CHECK(cfg::suggestions("xy", {"at"}).empty());
+  CHECK(cfg::suggestions("an", {"at"}) == std::vector<std::string>{"at"});
+
+  // A long name inside another counts as close; closest first, ties in the candidates' order.
+  const std::vector<std::string> ipopt{"max_iter", "max_cpu_time", "acceptable_iter", "max_soc"};
+  CHECK(cfg::suggestions("max_iterations", ipopt, 3) == std::vector<std::string>{"max_iter"});
+  const std::vector<std::string> many{"tol_b", "tol_a", "tol_cc", "dual_tol"};
+  CHECK(cfg::suggestions("tol_c", many, 3) == std::vector<std::string>{"tol_b", "tol_a", "tol_cc"});
+  CHECK(cfg::did_you_mean("tol_c", many, 3) == "; did you mean 'tol_b', 'tol_a' or 'tol_cc'?");
+  CHECK(cfg::did_you_mean("tol_c", many, 2) == "; did you mean 'tol_b' or 'tol_a'?");
+}

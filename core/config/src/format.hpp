@@ -1,4 +1,4 @@
-// Private helpers of belay::config: scalar parsing and formatting, suggestions.
+// Private helpers of belay::config: scalar parsing and formatting.
 #pragma once
 
 #include <cstdint>
@@ -21,7 +21,5 @@ bool is_null_text(std::string_view text);
 
 /// "a, b, c" (each quoted with 'q' if given).
 std::string join(const std::vector<std::string>& items, std::string_view quote = "");
-/// The candidate closest to `word` if it is close enough (edit distance), "" otherwise.
-std::string suggest(std::string_view word, const std::vector<std::string>& candidates);
 
 }  // namespace belay::config::detail

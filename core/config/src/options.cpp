@@ -2,6 +2,7 @@
 
 #include <utility>
 
+#include "belay/config/suggest.hpp"
 #include "format.hpp"
 
 namespace belay::config {
@@ -26,8 +27,7 @@ const Options::Entry& Options::entry(std::string_view name) const {
   if (known.empty()) {
     msg += " (there are none here)";
   } else {
-    std::string s = detail::suggest(name, known);
-    if (!s.empty()) msg += "; did you mean '" + s + "'?";
+    msg += did_you_mean(name, known);
     msg += " (present: " + detail::join(known) + ")";
   }
   throw ConfigError(location_, path(name), msg);

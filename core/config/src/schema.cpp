@@ -7,6 +7,7 @@
 #include <tuple>
 #include <utility>
 
+#include "belay/config/suggest.hpp"
 #include "format.hpp"
 
 namespace belay::config {
@@ -330,8 +331,7 @@ class Validator {
       }
       if (!schema.find(e.key)) {
         std::string msg = "unknown key '" + e.key + "'";
-        std::string s = detail::suggest(e.key, known);
-        if (!s.empty()) msg += "; did you mean '" + s + "'?";
+        msg += did_you_mean(e.key, known);
         msg += known.empty() ? std::string(" (no keys are allowed here)")
                              : " (expected one of: " + detail::join(known) + ")";
         issue(kloc, join_key(path, e.key), msg);
@@ -453,8 +453,7 @@ class Validator {
             if (a == n.text()) return Value(a);
           std::string msg =
               "expected one of " + detail::join(opt.allowed(), "'") + ", got '" + n.text() + "'";
-          std::string s = detail::suggest(n.text(), opt.allowed());
-          if (!s.empty()) msg += "; did you mean '" + s + "'?";
+          msg += did_you_mean(n.text(), opt.allowed());
           issue(n.location(), key, msg);
         } else {
           issue(n.location(), key, "expected " + opt.expected() + ", got " + n.describe());

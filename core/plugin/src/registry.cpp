@@ -14,6 +14,7 @@
 
 #include "belay/config/error.hpp"
 #include "belay/config/json.hpp"
+#include "belay/config/suggest.hpp"
 
 #ifndef BELAY_PLUGIN_BUILD_DIR
 #define BELAY_PLUGIN_BUILD_DIR ""
@@ -41,33 +42,6 @@ PluginError::~PluginError() = default;
 namespace {
 
 constexpr const char* kEnvVar = "BELAY_PLUGIN_PATH";
-
-std::size_t edit_distance(std::string_view a, std::string_view b) {
-  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j)
-      cur[j] =
-          std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0u : 1u)});
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
-}
-
-std::string suggest(std::string_view word, const std::vector<std::string>& candidates) {
-  std::string best;
-  std::size_t best_d = std::numeric_limits<std::size_t>::max();
-  for (const auto& c : candidates) {
-    const std::size_t d = edit_distance(word, c);
-    if (d < best_d) {
-      best_d = d;
-      best = c;
-    }
-  }
-  const std::size_t limit = std::max<std::size_t>(1, std::min(word.size(), best.size()) / 3);
-  return best_d <= limit ? best : std::string();
-}
 
 /// Boost.DLL wraps dlerror()'s text: "...load() failed (dlerror system message: TEXT): reason".
 std::string loader_message(const std::exception& e) {
@@ -270,8 +244,7 @@ struct Registry::Impl {
       for (const auto& p : plugins)
         if (p.info.kind == kind) same_kind.push_back(p.info.name);
       std::sort(same_kind.begin(), same_kind.end());
-      const std::string close = suggest(name, same_kind);
-      if (!close.empty()) msg += "; did you mean '" + close + "'?";
+      msg += config::did_you_mean(name, same_kind);
       if (!same_kind.empty()) {
         msg += "\n  known " + std::string(kind) + " plugins:";
         for (const auto& n : same_kind) {

@@ -7,3 +7,4 @@
 #include "belay/config/node.hpp"
 #include "belay/config/options.hpp"
 #include "belay/config/schema.hpp"
+#include "belay/config/suggest.hpp"
