@@ -7,4 +7,5 @@ belay_add_library(nlp
     src/timed_problem.cpp
     src/derivative_check.cpp
     src/staged.cpp
-  PUBLIC_DEPS belay::sym)
+    src/options.cpp
+  PUBLIC_DEPS belay::sym belay::config)

@@ -4,4 +4,5 @@ belay_add_test(test_nlp
     test_violation.cpp
     test_timed_problem.cpp
     test_derivative_check.cpp
+    test_options.cpp
   LIBS belay::nlp)

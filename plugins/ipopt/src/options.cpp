@@ -12,14 +12,11 @@
 #include <mutex>
 #include <sstream>
 
+#include "belay/config/suggest.hpp"
 #include "belay/ipopt/solver.hpp"
 #include "journal.hpp"
 
 namespace belay::ipopt {
-
-OptionError::OptionError(std::string option, const std::string& message)
-    : std::invalid_argument(message), option_(std::move(option)) {}
-OptionError::~OptionError() = default;
 
 std::string version() {
   return IPOPT_VERSION;
@@ -53,35 +50,11 @@ Registry& registry() {
   return r;
 }
 
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j)
-      cur[j] =
-          std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
-}
-
-// "did you mean 'x' or 'y'?" for the registered names closest to `name`, or "".
+// "; did you mean 'x' or 'y'?" for the registered names closest to `name`, or "".
 std::string suggestions(Registry& r, const std::string& name) {
-  std::vector<std::pair<std::size_t, std::string>> close;
-  for (const auto& [other, opt] : r.options->RegisteredOptionsList()) {
-    const std::size_t d = edit_distance(name, other);
-    const bool contains = (name.size() >= 5 && other.find(name) != std::string::npos) ||
-                          (other.size() >= 5 && name.find(other) != std::string::npos);
-    if (d <= std::max<std::size_t>(2, name.size() / 4) || contains) close.emplace_back(d, other);
-  }
-  std::sort(close.begin(), close.end());
-  if (close.empty()) return {};
-  std::string s = "; did you mean ";
-  for (std::size_t i = 0; i < close.size() && i < 3; ++i)
-    s += (i ? (i + 1 == std::min<std::size_t>(close.size(), 3) ? " or '" : ", '") : "'") +
-         close[i].second + "'";
-  return s + "?";
+  std::vector<std::string> names;
+  for (const auto& [other, opt] : r.options->RegisteredOptionsList()) names.push_back(other);
+  return config::did_you_mean(name, names, 3);
 }
 
 std::string trim(std::string s) {
@@ -264,6 +237,49 @@ std::vector<OptionInfo> registered_options() {
     out.push_back(std::move(info));
   }
   return out;
+}
+
+namespace {
+
+// An option value as Ipopt prints it (no quotes), for the schema's docs.
+std::string default_text(const nlp::OptionValue& v) {
+  std::ostringstream s;
+  std::visit([&s](const auto& x) { s << x; }, v);
+  return s.str();
+}
+
+}  // namespace
+
+config::Schema IpoptSolver::schema() {
+  config::Schema schema;
+  for (const OptionInfo& o : registered_options()) {
+    std::string doc = o.description;
+    if (!o.category.empty()) doc += " [" + o.category + "]";
+    doc += " (Ipopt default: " + default_text(o.default_value) + ")";
+    switch (o.type) {
+      case OptionInfo::Type::real: {
+        auto opt = config::Option::real(o.name).doc(doc);
+        if (std::isfinite(o.lower)) opt.min(o.lower);
+        if (std::isfinite(o.upper)) opt.max(o.upper);
+        schema.add(std::move(opt));
+        break;
+      }
+      case OptionInfo::Type::integer: {
+        auto opt = config::Option::integer(o.name).doc(doc);
+        if (std::isfinite(o.lower)) opt.min(o.lower);
+        if (std::isfinite(o.upper)) opt.max(o.upper);
+        schema.add(std::move(opt));
+        break;
+      }
+      case OptionInfo::Type::string:
+        if (o.valid.size() == 1 && o.valid[0] == "*")
+          schema.add(config::Option::string(o.name).doc(doc));
+        else
+          schema.add(config::Option::enumeration(o.name, o.valid).doc(doc));
+        break;
+    }
+  }
+  return schema;
 }
 
 }  // namespace belay::ipopt

@@ -10,9 +10,6 @@
 
 namespace belay::nlopt {
 
-OptionError::OptionError(std::string option, const std::string& message)
-    : std::invalid_argument(message), option_(std::move(option)) {}
-OptionError::~OptionError() = default;
 ProblemTooLarge::~ProblemTooLarge() = default;
 
 std::string version() {
@@ -161,6 +158,38 @@ NloptSolver::NloptSolver(const nlp::OptionMap& options) : NloptSolver() {
 
 void NloptSolver::set_option(const std::string& name, const nlp::OptionValue& value) {
   options_[name] = detail::convert(name, value);
+}
+
+config::Schema NloptSolver::schema() {
+  config::Schema schema;
+  for (const OptionInfo& o : option_infos()) {
+    switch (o.type) {
+      case OptionInfo::Type::real: {
+        auto opt = config::Option::real(o.name)
+                       .doc(o.description)
+                       .default_value(std::get<double>(o.default_value));
+        if (std::isfinite(o.lower)) opt.min(o.lower);
+        if (std::isfinite(o.upper)) opt.max(o.upper);
+        schema.add(std::move(opt));
+        break;
+      }
+      case OptionInfo::Type::integer: {
+        auto opt = config::Option::integer(o.name)
+                       .doc(o.description)
+                       .default_value(std::get<long>(o.default_value));
+        if (std::isfinite(o.lower)) opt.min(o.lower);
+        if (std::isfinite(o.upper)) opt.max(o.upper);
+        schema.add(std::move(opt));
+        break;
+      }
+      case OptionInfo::Type::choice:
+        schema.add(config::Option::enumeration(o.name, o.valid)
+                       .doc(o.description)
+                       .default_value(std::get<std::string>(o.default_value)));
+        break;
+    }
+  }
+  return schema;
 }
 
 }  // namespace belay::nlopt

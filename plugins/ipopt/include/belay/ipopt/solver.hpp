@@ -50,20 +50,15 @@
 #include <string_view>
 #include <vector>
 
+#include "belay/config/schema.hpp"
+#include "belay/nlp/options.hpp"
 #include "belay/nlp/solver.hpp"
 
 namespace belay::ipopt {
 
-// An Ipopt option refused (unknown name, wrong type, value out of range, unreadable file).
-class OptionError : public std::invalid_argument {
- public:
-  OptionError(std::string option, const std::string& message);
-  ~OptionError() override;
-  const std::string& option() const { return option_; }
-
- private:
-  std::string option_;
-};
+// An option refused (unknown name, wrong type, value out of range, unreadable file): one
+// type for every backend, so that nlp::set_options reports it at the option of a config.
+using OptionError = nlp::OptionError;
 
 // One option registered by Ipopt (for schemas, documentation and `belay inspect`).
 struct OptionInfo {
@@ -95,6 +90,14 @@ class IpoptSolver : public nlp::Solver {
   explicit IpoptSolver(const nlp::OptionMap& options);
 
   std::string name() const override { return "ipopt"; }
+
+  // The options of the "ipopt" plugin: every option this Ipopt registers (type, bounds, allowed
+  // values, Ipopt's description and default), so that a wrong name or value is a config error at
+  // its line; what a schema cannot express (strict bounds) Ipopt checks when it is set.
+  static config::Schema schema();
+  // What a config may give (nlp::ConfiguredSolver): numbers, strings, booleans for yes/no options.
+  static constexpr nlp::ConfigOptionKinds config_kinds{.backend = "Ipopt",
+                                                       .accepted = "a number or a string"};
 
   // Checks the option against Ipopt's registered options and stores it (converted to the option's
   // type); throws OptionError otherwise.

@@ -61,20 +61,15 @@
 #include <string>
 #include <vector>
 
+#include "belay/config/schema.hpp"
+#include "belay/nlp/options.hpp"
 #include "belay/nlp/solver.hpp"
 
 namespace belay::nlopt {
 
-// An option refused: unknown name, wrong type, value out of range or not among the choices.
-class OptionError : public std::invalid_argument {
- public:
-  OptionError(std::string option, const std::string& message);
-  ~OptionError() override;
-  const std::string& option() const { return option_; }
-
- private:
-  std::string option_;
-};
+// An option refused (unknown name, wrong type, value out of range or not among the choices): one
+// type for every backend, so that nlp::set_options reports it at the option of a config.
+using OptionError = nlp::OptionError;
 
 // A problem above max_variables or max_dense_entries (thrown by solve() before solving).
 class ProblemTooLarge : public std::invalid_argument {
@@ -108,6 +103,13 @@ class NloptSolver : public nlp::Solver {
   explicit NloptSolver(const nlp::OptionMap& options);
 
   std::string name() const override { return "nlopt"; }
+
+  // The options of the "nlopt" plugin: option_infos() (types, bounds, choices, defaults), so that
+  // a wrong name or value is a config error at its line.
+  static config::Schema schema();
+  // What a config may give (nlp::ConfiguredSolver): numbers and names (NLopt has no booleans).
+  static constexpr nlp::ConfigOptionKinds config_kinds{
+      .backend = "NLopt", .accepted = "a number or a name", .booleans = false};
 
   // Checks the value against option_infos() and stores it converted to the option's type (an
   // integer is accepted for a real, an integral real for an integer); throws OptionError naming
