@@ -9,7 +9,7 @@ configure_file(src/rope_biped_urdf.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/rope_biped
 
 belay_add_library(rope_biped
   SOURCES src/floating_base.cpp src/contact_terms.cpp ${CMAKE_CURRENT_BINARY_DIR}/rope_biped_urdf.cpp
-  PUBLIC_DEPS belay::ocp belay::rbd belay::terms belay::config)
+  PUBLIC_DEPS belay::ocp belay::rbd belay::config)
 install(FILES ${urdf} DESTINATION ${CMAKE_INSTALL_DATADIR}/belay/urdf)
 
 belay_add_plugin(belay_model_rope_biped SOURCES plugins/model.cpp LIBS belay::rope_biped)

@@ -1,9 +1,11 @@
-// core/ocp options helpers: the "at" placement option, number-or-list options, variable names.
+// core/ocp options helpers: the "at" placement option, number-or-list options, variable names,
+// and TermBase (placement, family and options of a term built from a config).
 #include <catch2/catch.hpp>
 
 #include <cmath>
 
 #include "belay/ocp/options.hpp"
+#include "belay/ocp/term_base.hpp"
 #include "fixture.hpp"
 
 using namespace termtest;
@@ -158,4 +160,49 @@ TEST_CASE("variables: names, vector bases and unknown names", "[options]") {
     (void)ocp::resolve_variables({"v", "v[1]"}, fx.stage(), bad, "variables");
   });
   CHECK(dup.message().find("twice") != std::string::npos);
+}
+
+namespace {
+// The smallest TermBase: its schema has "at" (default intervals) and "family".
+class Probe : public ocp::TermBase {
+ public:
+  explicit Probe(const cfg::Options& options, bool controls = false) : TermBase("probe", options) {
+    needs_controls_ = controls;
+  }
+  static cfg::Schema schema() {
+    cfg::Schema s;
+    s.add(ocp::placement_option("intervals"));
+    s.add(ocp::family_option("probe"));
+    s.add(cfg::Option::real("weight").default_value(1.0));
+    return s;
+  }
+  ocp::TermOutput build(const ocp::Stage&) const override { return {}; }
+};
+}  // namespace
+
+TEST_CASE("TermBase: placement, family and options from the config", "[options][term_base]") {
+  const Probe p(options("weight: 2", Probe::schema()));
+  CHECK(p.placement().where == Placement::Where::intervals);
+  CHECK(p.family() == "probe");
+  CHECK_FALSE(p.needs_controls());
+  CHECK(p.options().get<double>("weight") == 2.0);
+  CHECK(p.options().path() == "terms[0].options");
+
+  const Probe q(options("at: final\nfamily: contact", Probe::schema()), true);
+  CHECK(q.placement().where == Placement::Where::final);
+  CHECK(q.family() == "contact");
+  CHECK(q.needs_controls());
+
+  // The family option's default is the term's name, documented for `belay plugins`.
+  const cfg::Option family = ocp::family_option("probe");
+  CHECK(family.name() == "family");
+  REQUIRE(family.default_value());
+  CHECK(std::get<std::string>(*family.default_value()) == "probe");
+
+  const auto empty = config_error([] { Probe e(options("family: ''", Probe::schema())); });
+  CHECK(empty.key() == "terms[0].options.family");
+  CHECK(empty.line() == 1);
+  CHECK_THAT(empty.message(), Catch::Contains("must not be empty"));
+  const auto bad_at = config_error([] { Probe e(options("at: nowhere", Probe::schema())); });
+  CHECK(bad_at.key() == "terms[0].options.at");
 }

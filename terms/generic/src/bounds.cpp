@@ -15,7 +15,7 @@ config::Schema Bounds::schema() {
       "Lower bound: a number (for all) or one per variable/component"));
   s.add(ocp::numbers_option("upper").doc(
       "Upper bound: a number (for all) or one per variable/component"));
-  s.add(detail::family_option("bounds"));
+  s.add(ocp::family_option("bounds"));
   return s;
 }
 

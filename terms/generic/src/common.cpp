@@ -2,20 +2,7 @@
 
 namespace belay::terms {
 
-TermBase::TermBase(std::string family, const config::Options& options)
-    : options_(options),
-      placement_(ocp::placement_from(options, "at")),
-      family_(options.has("family") ? options.get<std::string>("family") : std::move(family)) {
-  if (family_.empty()) options.fail("family", "must not be empty");
-}
-
 namespace detail {
-
-config::Option family_option(const std::string& family) {
-  config::Option o = config::Option::string("family");
-  o.default_value(config::Value(family)).doc("Family name of the term in NLP size breakdowns");
-  return o;
-}
 
 NamedValues match(const std::vector<std::string>& names, const ocp::Numbers& numbers,
                   const config::Options& options, std::string_view key) {

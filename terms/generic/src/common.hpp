@@ -20,7 +20,4 @@ void check_names(const NamedValues& values, const std::vector<std::string>& give
                  std::string_view names_key, std::string_view values_key,
                  ocp::VariableKinds allowed);
 
-// Common schema entries.
-config::Option family_option(const std::string& family);
-
 }  // namespace belay::terms::detail

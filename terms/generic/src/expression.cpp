@@ -23,7 +23,7 @@ config::Schema Expression::schema() {
   s.add(Option::real("lower").doc("Lower bound of the constraint (default -inf)"));
   s.add(Option::real("upper").doc("Upper bound of the constraint (default +inf)"));
   s.add(Option::real("equals").doc("Value of an equality constraint"));
-  s.add(detail::family_option("expression"));
+  s.add(ocp::family_option("expression"));
   return s;
 }
 

@@ -11,7 +11,7 @@ config::Schema MinTime::schema() {
   s.add(Option::enumeration("mode", {"dt", "T"})
             .default_value("dt")
             .doc("dt: weight * dt at each node (the sum is T); T: weight * T once (free horizon)"));
-  s.add(detail::family_option("min_time"));
+  s.add(ocp::family_option("min_time"));
   return s;
 }
 

@@ -26,7 +26,7 @@ config::Schema Quadratic::schema(Kind kind) {
             .doc("Multiply by the interval's dt (needs controls)"));
   s.add(Option::boolean("running").default_value(false).doc(
       "A running cost integrated over the interval by the transcription (needs controls)"));
-  s.add(detail::family_option(tracking ? "tracking" : "regularization"));
+  s.add(ocp::family_option(tracking ? "tracking" : "regularization"));
   return s;
 }
 

@@ -15,7 +15,7 @@ config::Schema StateValue::schema(Which which) {
       Option::enumeration("mode", {"equality", "box"})
           .default_value("equality")
           .doc("equality: rows x - value = 0; box: bounds lower = upper = value on the variables"));
-  s.add(detail::family_option(initial ? "initial_state" : "final_state"));
+  s.add(ocp::family_option(initial ? "initial_state" : "final_state"));
   return s;
 }
 

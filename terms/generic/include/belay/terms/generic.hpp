@@ -2,9 +2,9 @@
 // plugins (one plugin library per term, named as the term: bounds, initial_state, final_state,
 // tracking, regularization, min_time, expression).
 //
-// Every term is built from validated options (config::Options, see schema() of each class),
-// keeps them, and reports anything wrong that can only be seen once the model is known (an
-// unknown variable name, a vector of the wrong size) as a config::ConfigError located at the
+// Every term is an ocp::TermBase built from validated options (config::Options, see schema() of
+// each class), keeps them, and reports anything wrong that can only be seen once the model is known
+// (an unknown variable name, a vector of the wrong size) as a config::ConfigError located at the
 // option, from build(). Variable names are components ("q1", "q[2]"), vector bases ("q" for
 // q[0]..q[n-1]), parameters ("T") or "dt".
 //
@@ -22,25 +22,9 @@
 #include "belay/config/schema.hpp"
 #include "belay/ocp/options.hpp"
 #include "belay/ocp/term.hpp"
+#include "belay/ocp/term_base.hpp"
 
 namespace belay::terms {
-
-// Shared plumbing: options, placement, family, needs_controls.
-class TermBase : public ocp::Term {
- public:
-  std::string family() const override { return family_; }
-  const ocp::Placement& placement() const override { return placement_; }
-  bool needs_controls() const override { return needs_controls_; }
-  const config::Options& options() const { return options_; }
-
- protected:
-  // Reads "at" (and "family" if the schema has it, else `family`).
-  TermBase(std::string family, const config::Options& options);
-  config::Options options_;
-  ocp::Placement placement_;
-  std::string family_;
-  bool needs_controls_ = false;
-};
 
 // Names with values matched to them: one value per name (a vector base gets it on all its
 // components), or for a single name `q` and k > 1 values, q[0]..q[k-1].
@@ -52,7 +36,7 @@ struct NamedValues {
 // bounds: lower <= v <= upper on named variables (states, controls, parameters, dt) at the term's
 // nodes, as Box bounds of the decision variables. Box::variable may be a vector base ("q"); the
 // transcription expands it with VariableSet::indices().
-class Bounds : public TermBase {
+class Bounds : public ocp::TermBase {
  public:
   explicit Bounds(const config::Options& options);
   static config::Schema schema();
@@ -67,7 +51,7 @@ class Bounds : public TermBase {
 // initial_state / final_state: the state at the node (default: the first / the last) equals
 // `values` — a list (one per state, or per name of `variables`) or a map {name: value} — as
 // equality rows x - value = 0 (mode equality) or Box bounds lower = upper = value (mode box).
-class StateValue : public TermBase {
+class StateValue : public ocp::TermBase {
  public:
   enum class Which { initial, final };
   StateValue(Which which, const config::Options& options);
@@ -98,7 +82,7 @@ class FinalState : public StateValue {
 // regularization: the same with reference 0 (default at: intervals).
 // scale_by_dt multiplies by the interval's dt; running makes it a running cost integrated by the
 // transcription. Both need controls.
-class Quadratic : public TermBase {
+class Quadratic : public ocp::TermBase {
  public:
   enum class Kind { tracking, regularization };
   Quadratic(Kind kind, const config::Options& options);
@@ -132,7 +116,7 @@ class Regularization : public Quadratic {
 // min_time: mode dt (default) — weight * dt at each node (default at: intervals), i.e.
 // weight * sum of dt = weight * T for free and per-interval horizons; mode T — weight * T once
 // (default at: initial; needs a free horizon, the parameter "T").
-class MinTime : public TermBase {
+class MinTime : public ocp::TermBase {
  public:
   explicit MinTime(const config::Options& options);
   static config::Schema schema();
@@ -147,7 +131,7 @@ class MinTime : public TermBase {
 // lower <= formula <= upper (or == equals, or a comparison written in the formula:
 // "x1 >= -0.25", "v^2 <= 2*g*y", "x == 1"), over states, controls, parameters, dt and the
 // model's quantities ("energy", "com[2]"), parsed with sym::parse. pi and e are constants.
-class Expression : public TermBase {
+class Expression : public ocp::TermBase {
  public:
   explicit Expression(const config::Options& options);
   static config::Schema schema();
