@@ -20,11 +20,6 @@ CvodesOptions options_of(const belay::config::Options& o) {
   return c;
 }
 
-class CvodesPlugin final : public belay::integrators::Cvodes {
- public:
-  explicit CvodesPlugin(const belay::config::Options& o) : Cvodes(options_of(o)) {}
-};
-
 belay::config::Schema cvodes_schema() {
   using belay::config::Option;
   const CvodesOptions d;
@@ -51,8 +46,15 @@ belay::config::Schema cvodes_schema() {
   };
 }
 
+// The plugin's class (the convention of plugin.hpp): built from the validated options.
+class CvodesPlugin final : public belay::integrators::Cvodes {
+ public:
+  explicit CvodesPlugin(const belay::config::Options& o) : Cvodes(options_of(o)) {}
+  static belay::config::Schema schema() { return cvodes_schema(); }
+};
+
 }  // namespace
 
 BELAY_PLUGIN(belay::ocp::Integrator, CvodesPlugin, .name = "cvodes", .version = "1.0.0",
              .doc = "SUNDIALS CVODES (BDF or Adams) with exact forward sensitivities",
-             .schema = &cvodes_schema)
+             .schema = &CvodesPlugin::schema)

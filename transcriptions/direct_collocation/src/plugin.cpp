@@ -19,12 +19,6 @@ int degree_of(const belay::config::Options& o) {
   return o.get<int>("degree");
 }
 
-class DirectCollocationPlugin final : public belay::transcriptions::DirectCollocation {
- public:
-  explicit DirectCollocationPlugin(const belay::config::Options& o)
-      : DirectCollocation(method_of(o), degree_of(o)) {}
-};
-
 belay::config::Schema direct_collocation_schema() {
   using belay::config::Option;
   return {
@@ -36,9 +30,17 @@ belay::config::Schema direct_collocation_schema() {
   };
 }
 
+// The plugin's class (the convention of plugin.hpp): built from the validated options.
+class DirectCollocationPlugin final : public belay::transcriptions::DirectCollocation {
+ public:
+  explicit DirectCollocationPlugin(const belay::config::Options& o)
+      : DirectCollocation(method_of(o), degree_of(o)) {}
+  static belay::config::Schema schema() { return direct_collocation_schema(); }
+};
+
 }  // namespace
 
 BELAY_PLUGIN(belay::ocp::Transcription, DirectCollocationPlugin, .name = "direct_collocation",
              .version = "1.0.0",
              .doc = "Direct collocation: Hermite-Simpson or Legendre-Gauss-Radau, no integrator",
-             .schema = &direct_collocation_schema)
+             .schema = &DirectCollocationPlugin::schema)

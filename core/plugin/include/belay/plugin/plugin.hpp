@@ -136,6 +136,22 @@ constexpr Record make_record(const Spec& spec) {
 /// captureless lambda). IMPL derives from INTERFACE and is built from its validated options: by a
 /// static `IMPL::create(const config::Options&)` returning std::shared_ptr<INTERFACE> if it has
 /// one, else by a constructor `IMPL(const config::Options&)`, else by its default constructor.
+///
+/// The convention of belay's own plugins (one way to build a plugin from its options):
+///   - IMPL is a class with
+///       explicit IMPL(const config::Options& options);  // from the validated options
+///       static config::Schema schema();                 // the options it takes
+///     and the entry file names nothing else: BELAY_PLUGIN(INTERFACE, IMPL, ...,
+///     .schema = &IMPL::schema). A plugin without options has neither (default constructor).
+///   - What validation cannot see (a size that depends on the model, a value the backend refuses)
+///     is thrown from the constructor, or later from the object, as a config::ConfigError at the
+///     option: options.fail(name, message).
+///   - The library's class is IMPL itself where its only constructor is that one (models, terms).
+///     Where it also has C++ constructors of its own (a settings struct, an nlp::OptionMap), the
+///     plugin's source adds one small final class deriving from it with just that constructor
+///     (e.g. CvodesPlugin); NLP backends share one, nlp::ConfiguredSolver<Backend>.
+///   - No static create(), no free schema function named in the record: the create() route above
+///     stays for plugins outside belay.
 #define BELAY_PLUGIN(INTERFACE, IMPL, ...)                                                         \
   namespace {                                                                                      \
   const ::belay::plugin::Record* belay_plugin_record_function() {                                  \
