@@ -247,6 +247,37 @@ TEST_CASE("rope_biped: point velocities are the time derivatives of point positi
   }
 }
 
+TEST_CASE("rope_biped: the visual description a viewer needs", "[models][rope_biped]") {
+  const auto v = robot().visual();
+  REQUIRE(v);
+  CHECK(v->urdf == models::rope_biped_urdf());
+  CHECK(v->urdf_source == "rope_biped.urdf (bundled)");
+  CHECK(v->contacts == models::rope_biped_settings().contacts);
+  CHECK(v->points == models::rope_biped_settings().points);
+  REQUIRE(v->rope);
+  CHECK(v->rope->from == "master_point");
+  CHECK(v->rope->to == "anchor");
+  CHECK(v->base_position == std::vector<std::string>{"q[0]", "q[1]", "q[2]"});
+  CHECK(v->base_quaternion == std::vector<std::string>{"q[3]", "q[4]", "q[5]", "q[6]"});
+  REQUIRE(v->joint_positions.size() == 10);
+  CHECK(v->joint_positions.front() == "q[7]");
+  CHECK(v->joint_positions.back() == "q[16]");
+
+  // A floating base from a URDF file: its text is read back; no master point, no rope.
+  models::FloatingBase::Settings s;
+  s.urdf_file = BELAY_TEST_URDF;
+  s.contacts = {{"foot", "left_foot"}};
+  const auto f = models::FloatingBase(s).visual();
+  REQUIRE(f);
+  std::ifstream file(BELAY_TEST_URDF, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  CHECK(f->urdf == text);
+  CHECK(f->urdf_source == BELAY_TEST_URDF);
+  CHECK(f->contacts == s.contacts);
+  CHECK(f->points.empty());
+  CHECK_FALSE(f->rope);
+}
+
 TEST_CASE("rope_biped: spec 2.4 numbers through the model's quantities", "[models][rope_biped]") {
   Traced t;
   Eigen::VectorXd xv(33), uv = Eigen::VectorXd::Zero(25);
@@ -345,6 +376,17 @@ TEST_CASE("contact terms: rows, bounds and values", "[models][rope_biped][terms]
   REQUIRE(out.rows.g.size() == 2);
   CHECK(rows_at(out, s, x, u)[1] == Approx(0.01 * 2.5 * 1.5));  // z = 0, above the gap
   CHECK(out.rows.upper[1] == 1e4);
+  // what a viewer draws: the plane with a unit normal, and the gap
+  REQUIRE(plane.surface());
+  CHECK(plane.surface()->normal == std::array<double, 3>{1, 0, 0});
+  CHECK(plane.surface()->offset == -0.15);
+  CHECK_FALSE(plane.surface()->gap);
+  models::ContactSurface tilted(
+      options("point: left_foot\nnormal: [0, 3, 4]\noffset: -1", models::ContactSurface::schema()));
+  CHECK(tilted.surface()->normal == std::array<double, 3>{0, 0.6, 0.8});
+  CHECK(tilted.surface()->offset == Approx(-0.2));
+  REQUIRE(gap.surface()->gap);
+  CHECK(*gap.surface()->gap == std::array<double, 2>{-2.5, -1.5});
 
   models::NoSlip ns(options("point: left_foot", models::NoSlip::schema()));
   out = ns.build(s);
@@ -585,7 +627,14 @@ TEST_CASE("rope_biped: the regularized short jump converges and its replay holds
   // without slipping and inside the cone, flight feet carry no force, passive joints no torque.
   const auto o = plugin::SearchOptions::only({BELAY_TEST_PLUGIN_DIR});
   plugin::Registry registry(o);
-  solve_and_replay(BELAY_TEST_MINI_JUMP_REGULARIZED, registry, "belay_test_mini_jump");
+  const auto result =
+      solve_and_replay(BELAY_TEST_MINI_JUMP_REGULARIZED, registry, "belay_test_mini_jump");
+  // result.json carries what a viewer draws: the model's description and the terms' wall.
+  const auto v = ocp::model_visual_from_json(result.at("visual").at("model"));
+  CHECK(v == *robot().visual());
+  REQUIRE(result["visual"]["surfaces"].size() >= 1);
+  CHECK(ocp::surface_from_json(result["visual"]["surfaces"][0]).normal ==
+        std::array<double, 3>{1, 0, 0});
 }
 
 TEST_CASE("rope_biped: the short jump without redundant stance rows converges, no regularization",

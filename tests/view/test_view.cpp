@@ -1,7 +1,8 @@
 // belay view's data (apps/belay/view/scene.hpp): the visuals of a URDF, their world poses against
 // models/rbd's forward kinematics and against the rope-biped's geometry worked out by hand, the
-// page data of a rope-biped and of a cart-pole result (wall, gap, forces, held poses), the page
-// assembly, and bad input.
+// page data of a rope-biped and of a cart-pole result (wall, gap, forces, held poses) from their
+// "visual" blocks, results without one, the page assembly, and bad input. (The test links the
+// rope-biped model only to compare with what it describes; belay view itself does not.)
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -26,12 +27,11 @@ namespace {
 
 const std::string data_dir = BELAY_VIEW_TEST_DATA;
 
+// The robot the rope-biped model describes (what belay solve writes into result.json).
 view::Robot rope_biped() {
-  const auto s = belay::models::rope_biped_settings();
-  std::vector<std::pair<std::string, std::string>> contacts, points;
-  for (const auto& c : s.contacts) contacts.emplace_back(c.name, c.frame);
-  for (const auto& p : s.points) points.emplace_back(p.name, p.frame);
-  return view::make_robot(s.urdf_xml, s.urdf_file, contacts, points);
+  const auto v = belay::models::RopeBiped().visual();
+  REQUIRE(v);
+  return view::make_robot(*v);
 }
 
 const view::Visual& visual_of(const view::Robot& r, const std::string& link) {
@@ -271,10 +271,11 @@ TEST_CASE("view: the page data of a rope-biped result", "[view]") {
 
 TEST_CASE("view: a gap, a moved wall and non-finite nodes", "[view]") {
   json result = fixture("mini_jump.json");
-  result["config"]["terms"]["left_on_wall"]["options"]["surface"] = "gap";
-  result["config"]["terms"]["left_on_wall"]["options"]["gap"] = {-2.5, -1.5};
-  result["config"]["terms"]["left_on_wall"]["options"]["normal"] = {2.0, 0.0, 0.0};
-  result["config"]["terms"]["left_on_wall"]["options"]["offset"] = -0.5;
+  REQUIRE(result["visual"]["surfaces"].size() >= 2);
+  // the first surface gives the wall, the first gap of any of them the gap
+  result["visual"]["surfaces"][0] = {
+      {"normal", {2.0, 0.0, 0.0}}, {"offset", -0.5}, {"gap", nullptr}};
+  result["visual"]["surfaces"][1]["gap"] = {-2.5, -1.5};
   result["states"]["q[3]"][4] = nullptr;
   std::string why;
   const auto robot = view::find_robot(result, "r.json", "", why);
@@ -302,21 +303,60 @@ TEST_CASE("view: a model without URDF gets the plots only", "[view]") {
   CHECK(names == std::vector<std::string>{"dq1", "dq2", "q1", "q2", "u", "energy"});
 }
 
-TEST_CASE("view: floating_base URDFs are looked for next to the config", "[view]") {
+TEST_CASE("view: a result older than visual descriptions", "[view]") {
   json result = fixture("mini_jump.json");
-  result["config"]["model"] = {{"plugin", "floating_base"},
-                               {"options", {{"urdf", "no_such_robot.urdf"}}}};
-  result["config_file"] = "some/dir/config.yaml";
+  result.erase("visual");
   std::string why;
   CHECK_FALSE(view::find_robot(result, "out/result.json", "", why));
-  CHECK_THAT(why, Contains("no_such_robot.urdf") && Contains("some/dir/no_such_robot.urdf") &&
-                      Contains("out/no_such_robot.urdf") && Contains("--urdf"));
-  // an explicit URDF that does not fit the states is bad input
+  CHECK_THAT(why, Contains("no visual description of its model") && Contains("older belay") &&
+                      Contains("--urdf"));
+  const json d = view::view_data(result, "r.json", std::nullopt, why);
+  CHECK(d["scene"].is_null());
+  CHECK(d["no_scene_reason"] == why);
+  // an explicit URDF is drawn from q[0..nq-1]; one that does not fit the states is bad input
   const std::string pendulum = std::string(BELAY_CLI_DATA) + "/pendulum.urdf";
   const auto robot = view::find_robot(result, "out/result.json", pendulum, why);
   REQUIRE(robot);
+  CHECK(robot->configuration.empty());
+  CHECK(robot->contacts.empty());
   CHECK_THROWS_WITH(view::view_data(result, "r.json", robot, ""),
                     Contains("the states have q[9] and more") && Contains("nq = 9"));
+}
+
+TEST_CASE("view: the model's description decides what is drawn", "[view]") {
+  json result = fixture("mini_jump.json");
+  std::string why;
+  // a model whose description failed says why
+  result["visual"] = {
+      {"model", nullptr}, {"surfaces", json::array()}, {"model_error", "cannot read robot.urdf"}};
+  CHECK_FALSE(view::find_robot(result, "r.json", "", why));
+  CHECK(why == "the model's visual description failed: cannot read robot.urdf");
+  // the configuration comes from the states the model names
+  result = fixture("mini_jump.json");
+  auto v = belay::ocp::model_visual_from_json(result["visual"]["model"]);
+  const view::Robot robot = view::make_robot(v);
+  CHECK(robot.configuration.size() == 17);
+  CHECK(robot.configuration[3] == "q[3]");
+  REQUIRE(robot.rope);
+  CHECK(robot.rope->to == "anchor");
+  // descriptions that do not fit their URDF
+  auto bad = v;
+  bad.joint_positions.pop_back();
+  CHECK_THROWS_WITH(view::make_robot(bad),
+                    Contains("16 configuration states") && Contains("nq = 17"));
+  bad = v;
+  bad.rope->to = "nowhere";
+  CHECK_THROWS_WITH(view::make_robot(bad), Contains("the rope's end 'nowhere'"));
+  result["visual"]["model"]["contacts"] = "left";
+  CHECK_THROWS_WITH(view::find_robot(result, "r.json", "", why),
+                    Contains("visual.model.contacts must be a list"));
+  // with --urdf, the described points that the other URDF has are kept
+  result = fixture("mini_jump.json");
+  const std::string urdf = std::string(BELAY_CLI_DATA) + "/pendulum.urdf";
+  const auto other = view::find_robot(result, "r.json", urdf, why);
+  REQUIRE(other);
+  CHECK(other->urdf_source == urdf);
+  CHECK(other->contacts.size() <= 3);
 }
 
 TEST_CASE("view: bad input", "[view]") {

@@ -13,8 +13,9 @@ pkg_check_modules(BELAY_VIEW_URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
 
 add_library(belay_view_scene STATIC scene.cpp)
 target_include_directories(belay_view_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(belay_view_scene PUBLIC belay::rbd nlohmann_json::nlohmann_json
-                      PRIVATE belay::rope_biped PkgConfig::BELAY_VIEW_URDFDOM fmt::fmt belay_warnings)
+# The robot comes from the result's "visual" block (ocp/visual.hpp), so no model library is linked.
+target_link_libraries(belay_view_scene PUBLIC belay::rbd belay::ocp nlohmann_json::nlohmann_json
+                      PRIVATE PkgConfig::BELAY_VIEW_URDFDOM fmt::fmt belay_warnings)
 
 set(view_assets ${CMAKE_CURRENT_BINARY_DIR}/assets)  # belay_view.js, viewer.html
 set(BELAY_VIEW_ASSETS_DIR ${view_assets} CACHE INTERNAL "belay view's assets in the build tree")

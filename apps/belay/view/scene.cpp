@@ -17,7 +17,6 @@
 
 #include <Eigen/Geometry>
 
-#include "belay/models/floating_base.hpp"
 #include "belay/rbd.hpp"
 
 namespace belay::view {
@@ -137,21 +136,13 @@ json point_json(const Eigen::Vector3d& p) {
   return json::array({rounded(p[0]), rounded(p[1]), rounded(p[2])});
 }
 
-NamedFrames named_frames(const json& options, const char* key, const NamedFrames& fallback) {
-  if (!options.is_object() || !options.contains(key) || !options[key].is_object()) return fallback;
+NamedFrames to_pairs(const std::vector<ocp::NamedFrame>& frames) {
   NamedFrames out;
-  for (const auto& [name, frame] : options[key].items())
-    if (frame.is_string()) out.emplace_back(name, frame.get<std::string>());
+  for (const auto& f : frames) out.emplace_back(f.name, f.frame);
   return out;
 }
 
-NamedFrames to_pairs(const std::vector<models::NamedPoint>& points) {
-  NamedFrames out;
-  for (const auto& p : points) out.emplace_back(p.name, p.frame);
-  return out;
-}
-
-// Only the entries whose frame the model has (defaults meant for the bundled URDF).
+// Only the entries whose frame the model has (points described for another URDF).
 NamedFrames existing(const std::string& xml, const std::string& source, const NamedFrames& in) {
   const rbd::Model m = rbd::build_model_from_urdf_string(xml, {}, source);
   NamedFrames out;
@@ -160,50 +151,25 @@ NamedFrames existing(const std::string& xml, const std::string& source, const Na
   return out;
 }
 
-// The config's terms, as a list (a map of named terms: its values; null entries removed).
-std::vector<json> config_terms(const json& config) {
-  std::vector<json> out;
-  if (!config.is_object() || !config.contains("terms")) return out;
-  const json& terms = config["terms"];
-  if (terms.is_object()) {
-    for (const auto& [name, t] : terms.items())
-      if (t.is_object()) out.push_back(t);
-  } else if (terms.is_array()) {
-    for (const json& t : terms)
-      if (t.is_object()) out.push_back(t);
-  }
-  return out;
-}
-
-// The wall of the contact_surface terms: n.p + d = 0 (defaults n = (1, 0, 0), d = -0.15, the
-// term's), and the gap [z_lo, z_hi] of a term with surface: gap. Null without such a term.
-json wall_of(const json& config) {
+// The wall the terms publish (result.json's visual.surfaces): the first surface's plane, and the
+// first gap [z_lo, z_hi] of any of them. Null without surfaces (or in an older result).
+json wall_of(const json& result) {
+  const json& surfaces = member(member(result, "visual"), "surfaces");
+  if (!surfaces.is_array()) return nullptr;
   json wall = nullptr;
-  for (const json& t : config_terms(config)) {
-    if (member(t, "plugin") != "contact_surface") continue;
-    const json& options = member(t, "options");
-    if (wall.is_null()) {
-      const json& normal = member(options, "normal");
-      const std::vector<double> n =
-          normal.is_null() ? std::vector<double>{1.0, 0.0, 0.0} : numbers(normal);
-      const json& offset = member(options, "offset");
-      const double d = offset.is_null() ? -0.15 : number(offset);
-      const double len = n.size() == 3 ? std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]) : 0;
-      if (!(len > 0) || !std::isfinite(len) || !std::isfinite(d)) continue;
-      wall = {
-          {"normal", {n[0] / len, n[1] / len, n[2] / len}}, {"offset", d / len}, {"gap", nullptr}};
-    }
-    if (member(options, "surface") == "gap" && !member(options, "gap").is_null()) {
-      const json& g = member(options, "gap");
-      std::vector<double> lohi;
-      if (g.is_array()) lohi = numbers(g);
-      if (g.is_object())
-        lohi = {number(g.value("min", json(nullptr))), number(g.value("max", json(nullptr)))};
-      if (g.is_object() && g.contains("lower"))
-        lohi = {number(g["lower"]), number(g.value("upper", json(nullptr)))};
-      if (lohi.size() == 2 && std::isfinite(lohi[0]) && std::isfinite(lohi[1]) && lohi[0] < lohi[1])
-        wall["gap"] = {lohi[0], lohi[1]};
-    }
+  for (std::size_t i = 0; i < surfaces.size(); ++i) {
+    const ocp::Surface s =
+        ocp::surface_from_json(surfaces[i], "visual.surfaces[" + std::to_string(i) + "]");
+    const double len = std::sqrt(s.normal[0] * s.normal[0] + s.normal[1] * s.normal[1] +
+                                 s.normal[2] * s.normal[2]);
+    if (!(len > 0) || !std::isfinite(len) || !std::isfinite(s.offset)) continue;
+    if (wall.is_null())
+      wall = {{"normal", {s.normal[0] / len, s.normal[1] / len, s.normal[2] / len}},
+              {"offset", s.offset / len},
+              {"gap", nullptr}};
+    if (s.gap && wall["gap"].is_null() && std::isfinite((*s.gap)[0]) &&
+        std::isfinite((*s.gap)[1]) && (*s.gap)[0] < (*s.gap)[1])
+      wall["gap"] = {(*s.gap)[0], (*s.gap)[1]};
   }
   return wall;
 }
@@ -385,63 +351,64 @@ Robot make_robot(const std::string& xml, const std::string& source, NamedFrames 
   return r;
 }
 
-std::optional<Robot> find_robot(const json& result, const std::string& result_path,
+Robot make_robot(const ocp::ModelVisual& visual) {
+  Robot r = make_robot(visual.urdf, visual.urdf_source, to_pairs(visual.contacts),
+                       to_pairs(visual.points));
+  if (visual.rope) {
+    auto named = [&](const std::string& name) {
+      for (const auto* list : {&r.points, &r.contacts})
+        for (const auto& p : *list)
+          if (p.first == name) return true;
+      return false;
+    };
+    for (const std::string* end : {&visual.rope->from, &visual.rope->to})
+      if (!named(*end))
+        throw std::invalid_argument(fmt::format(
+            "{}: the rope's end '{}' is no named point or contact", visual.urdf_source, *end));
+    r.rope = visual.rope;
+  }
+  for (const auto* names :
+       {&visual.base_position, &visual.base_quaternion, &visual.joint_positions})
+    r.configuration.insert(r.configuration.end(), names->begin(), names->end());
+  if (static_cast<int>(r.configuration.size()) != r.model.nq())
+    throw std::invalid_argument(fmt::format(
+        "{}: the model describes {} configuration states (base position, quaternion, joints) "
+        "but the URDF has nq = {}",
+        visual.urdf_source, r.configuration.size(), r.model.nq()));
+  return r;
+}
+
+std::optional<Robot> find_robot(const json& result, const std::string& /*result_path*/,
                                 const std::string& urdf_override, std::string& why) {
   why.clear();
-  const json config = member(result, "config");
-  const json& model = member(config, "model");
-  const std::string plugin =
-      member(model, "plugin").is_string() ? member(model, "plugin").get<std::string>() : "";
-  const json& options = member(model, "options");
-  const bool rope_biped = plugin == "rope_biped";
-  const models::FloatingBase::Settings defaults =
-      rope_biped ? models::rope_biped_settings() : models::FloatingBase::Settings{};
-  const NamedFrames contacts = named_frames(options, "contacts", to_pairs(defaults.contacts));
-  const NamedFrames points = named_frames(options, "points", to_pairs(defaults.points));
+  const json& visual = member(result, "visual");
+  const json& block = member(visual, "model");
+  std::optional<ocp::ModelVisual> described;
+  if (!block.is_null()) described = ocp::model_visual_from_json(block, "visual.model");
 
   if (!urdf_override.empty()) {
     const std::string xml = read_file(urdf_override, "the URDF file");
-    return make_robot(xml, urdf_override, existing(xml, urdf_override, contacts),
-                      existing(xml, urdf_override, points));
-  }
-  const bool has_urdf_option =
-      options.is_object() && options.contains("urdf") && options["urdf"].is_string();
-  if (rope_biped && !has_urdf_option)
-    return make_robot(models::rope_biped_urdf(), defaults.urdf_file, contacts, points);
-  if (!rope_biped && plugin != "floating_base") {
-    why = plugin.empty() ? "the result names no model plugin"
-                         : fmt::format("model '{}' has no URDF", plugin);
-    return std::nullopt;
-  }
-  if (!has_urdf_option) {
-    why = fmt::format("model '{}' names no urdf in its options", plugin);
-    return std::nullopt;
-  }
-  // The config resolved a relative path against the file that gave it: try next to the config
-  // file, the working directory and next to the result.
-  const fs::path urdf = options["urdf"].get<std::string>();
-  std::vector<fs::path> tried;
-  if (urdf.is_absolute()) {
-    tried.push_back(urdf);
-  } else {
-    if (result.contains("config_file") && result["config_file"].is_string())
-      tried.push_back(fs::path(result["config_file"].get<std::string>()).parent_path() / urdf);
-    tried.push_back(urdf);
-    tried.push_back(fs::path(result_path).parent_path() / urdf);
-  }
-  std::error_code ec;
-  for (const fs::path& p : tried)
-    if (fs::is_regular_file(p, ec)) {
-      const std::string xml = read_file(p, "the URDF file");
-      return make_robot(xml, p.lexically_normal().string(),
-                        rope_biped ? existing(xml, p.string(), contacts) : contacts,
-                        rope_biped ? existing(xml, p.string(), points) : points);
+    NamedFrames contacts, points;
+    if (described) {
+      contacts = existing(xml, urdf_override, to_pairs(described->contacts));
+      points = existing(xml, urdf_override, to_pairs(described->points));
     }
-  std::string list;
-  for (const fs::path& p : tried)
-    list += (list.empty() ? "" : ", ") + p.lexically_normal().string();
-  why = fmt::format("the URDF '{}' of model '{}' was not found (tried {}); give it with --urdf",
-                    urdf.string(), plugin, list);
+    return make_robot(xml, urdf_override, std::move(contacts), std::move(points));
+  }
+  if (described) return make_robot(*described);
+
+  const json& model = member(member(result, "config"), "model");
+  const std::string name =
+      member(model, "plugin").is_string() ? member(model, "plugin").get<std::string>() : "";
+  if (!visual.is_object())
+    why =
+        "the result has no visual description of its model (written by an older belay: solve "
+        "again, or give the URDF with --urdf)";
+  else if (member(visual, "model_error").is_string())
+    why = "the model's visual description failed: " + visual["model_error"].get<std::string>();
+  else
+    why = name.empty() ? std::string("the result's model has no URDF")
+                       : fmt::format("model '{}' has no URDF", name);
   return std::nullopt;
 }
 
@@ -537,17 +504,21 @@ json scene_of(const json& result, const Robot& robot, std::size_t n_nodes, json&
   const json states = member(result, "states");
   std::vector<std::vector<double>> q_series;
   for (int i = 0; i < m.nq(); ++i) {
-    const std::string name = fmt::format("q[{}]", i);
+    const bool described = !robot.configuration.empty();
+    const std::string name =
+        described ? robot.configuration[static_cast<std::size_t>(i)] : fmt::format("q[{}]", i);
     if (!states.is_object() || !states.contains(name))
       throw std::invalid_argument(
-          fmt::format("the states have no {}: the URDF {} needs q[0..{}] (nq = {})", name,
-                      robot.urdf_source, m.nq() - 1, m.nq()));
+          described ? fmt::format("the states have no {} (configuration coordinate {} of {})", name,
+                                  i, robot.urdf_source)
+                    : fmt::format("the states have no {}: the URDF {} needs q[0..{}] (nq = {})",
+                                  name, robot.urdf_source, m.nq() - 1, m.nq()));
     q_series.push_back(numbers(states[name]));
     if (q_series.back().size() < n_nodes)
       throw std::invalid_argument(fmt::format("state {} has {} values for {} nodes", name,
                                               q_series.back().size(), n_nodes));
   }
-  if (states.contains(fmt::format("q[{}]", m.nq())))
+  if (robot.configuration.empty() && states.contains(fmt::format("q[{}]", m.nq())))
     throw std::invalid_argument(
         fmt::format("the states have q[{}] and more: the URDF {} has nq = {}", m.nq(),
                     robot.urdf_source, m.nq()));
@@ -555,17 +526,21 @@ json scene_of(const json& result, const Robot& robot, std::size_t n_nodes, json&
   auto frame_of = [&](const std::string& name) { return m.frame_id(name); };
   std::vector<rbd::FrameIndex> contact_frames;
   for (const auto& c : robot.contacts) contact_frames.push_back(frame_of(c.second));
-  auto point_frame = [&](const std::string& name) -> std::optional<rbd::FrameIndex> {
-    for (const auto& p : robot.points)
-      if (p.first == name) return frame_of(p.second);
+  // A named point, else a contact, of that name.
+  auto named_frame = [&](const std::string& name) -> std::optional<rbd::FrameIndex> {
+    for (const auto* list : {&robot.points, &robot.contacts})
+      for (const auto& p : *list)
+        if (p.first == name) return frame_of(p.second);
     return std::nullopt;
   };
-  std::optional<rbd::FrameIndex> rope_end = point_frame("anchor");
-  if (!rope_end)
-    for (const auto& c : robot.contacts)
-      if (c.first == "rope") rope_end = frame_of(c.second);
-  const std::optional<rbd::FrameIndex> rope_start = point_frame("master_point");
+  std::optional<rbd::FrameIndex> rope_start, rope_end;
+  if (robot.rope) {
+    rope_start = named_frame(robot.rope->from);
+    rope_end = named_frame(robot.rope->to);
+  }
   const bool rope = rope_end && rope_start;
+  // The contact at the rope's end pulls with the rope's force.
+  auto is_rope_contact = [&](std::size_t c) { return rope && contact_frames[c] == *rope_end; };
 
   json poses = json::array(), base = json::array(), rope_from = json::array(),
        rope_to = json::array();
@@ -636,11 +611,11 @@ json scene_of(const json& result, const Robot& robot, std::size_t n_nodes, json&
                         {"control", comp.size() == 3 ? json(control) : json(nullptr)},
                         {"positions", std::move(contact_positions[c])},
                         {"forces", std::move(forces)}});
-    double& group = robot.contacts[c].first == "rope" ? max_rope : max_foot;
+    double& group = is_rope_contact(c) ? max_rope : max_foot;
     group = std::max(group, max_of[c]);
   }
   for (std::size_t c = 0; c < contacts.size(); ++c) {
-    const double m = robot.contacts[c].first == "rope" ? max_rope : max_foot;
+    const double m = is_rope_contact(c) ? max_rope : max_foot;
     contacts[c]["max_force"] = max_of[c];
     contacts[c]["scale"] = m > 0 ? 0.5 / m : 0.0;  // metres per newton
   }
@@ -668,7 +643,7 @@ json scene_of(const json& result, const Robot& robot, std::size_t n_nodes, json&
                 {"contacts", std::move(contacts)},
                 {"rope", rope ? json{{"from", std::move(rope_from)}, {"to", std::move(rope_to)}}
                               : json(nullptr)},
-                {"wall", wall_of(member(result, "config"))},
+                {"wall", wall_of(result)},
                 {"bounds", {{"min", point_json(lo)}, {"max", point_json(hi)}}}};
   return scene;
 }

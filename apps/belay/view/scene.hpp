@@ -1,11 +1,12 @@
 // belay view: the data of the viewer page, computed from a result.json (library belay_view_scene,
 // linked by the belay command and by tests/view).
 //
-// The page's JavaScript only sets transforms: for a model with a URDF (the rope_biped and
-// floating_base model plugins) the world pose of every URDF visual at every node is computed
-// here with models/rbd's forward kinematics, and written into the page with the visual shapes,
-// the contact points, the rope (anchor to master point) and the wall of the contact_surface
-// terms. Every model gets the trajectory plots (states, controls, quantities).
+// The page's JavaScript only sets transforms: for a model that publishes a URDF in the result
+// (result.json's "visual" block, written from ocp::Model::visual(), see ocp/visual.hpp) the world
+// pose of every URDF visual at every node is computed here with models/rbd's forward kinematics,
+// and written into the page with the visual shapes, the contact points, the model's rope and the
+// wall the terms publish (ocp::Term::surface()). Nothing here knows a model or a plugin by name.
+// Every model gets the trajectory plots (states, controls, quantities).
 #pragma once
 
 #include <array>
@@ -17,6 +18,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include "belay/ocp/visual.hpp"
 #include "belay/rbd/data.hpp"
 #include "belay/rbd/model.hpp"
 
@@ -58,27 +60,34 @@ std::vector<rbd::SE3<double>> visual_poses(const rbd::Model& model, rbd::Data<do
 // so that the drawn bodies are rigid; a zero quaternion becomes the identity.
 Eigen::VectorXd drawable_configuration(const rbd::Model& model, Eigen::VectorXd q);
 
-// A robot to draw: its model, visuals and named points (contacts with a force control, and the
-// rope's two ends when the model has them).
+// A robot to draw: its model, visuals, named points (contacts with a force control, other
+// points), the rope between two of them, and which states hold its configuration.
 struct Robot {
-  std::string urdf_source;  // the file, or "rope_biped.urdf (bundled)"
+  std::string urdf_source;  // the file, or what the model calls a bundled URDF
   rbd::Model model;
   std::vector<Visual> visuals;
   std::vector<std::pair<std::string, std::string>> contacts;  // {name, frame}: control F_<name>
   std::vector<std::pair<std::string, std::string>> points;    // {name, frame}
+  std::optional<ocp::ModelVisual::Rope> rope;                 // names of points or contacts
+  // The state names of q in the URDF model's order (nq of them); empty: q[0..nq-1].
+  std::vector<std::string> configuration;
 };
 
 // The robot of a URDF document; contacts and points are checked against its frames.
 Robot make_robot(const std::string& xml, const std::string& source,
                  std::vector<std::pair<std::string, std::string>> contacts,
                  std::vector<std::pair<std::string, std::string>> points);
+// The robot a model describes: make_robot of its URDF, with its rope (whose ends must be named
+// points or contacts) and its configuration (base position, quaternion, joints: nq names).
+// Throws std::invalid_argument naming what does not fit.
+Robot make_robot(const ocp::ModelVisual& visual);
 
-// The robot of a result's model, if it has a URDF: the rope_biped plugin's bundled one (or the
-// urdf option), the floating_base plugin's urdf option (a relative path is looked for next to
-// the config file, in the working directory and next to the result), or `urdf_override` when not
-// empty (then for any model). Without a URDF, nullopt and `why` says why (a model without one,
-// or a URDF that was not found: then `why` lists the paths tried). Throws std::invalid_argument
-// for a bad urdf_override or a URDF that does not load.
+// The robot of a result: the one its model describes ("visual": {"model": ...}), or the URDF
+// `urdf_override` when not empty (then with those of the described contacts and points whose
+// frames it has, and q = the states q[0..nq-1]). Without one, nullopt and `why` says why: the
+// model describes none, or the result predates visual descriptions (solve again with this belay,
+// or give --urdf). Throws std::invalid_argument for a bad urdf_override, a malformed "visual"
+// block or a URDF that does not load.
 std::optional<Robot> find_robot(const nlohmann::json& result, const std::string& result_path,
                                 const std::string& urdf_override, std::string& why);
 

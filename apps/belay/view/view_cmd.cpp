@@ -90,10 +90,10 @@ Command add_view(CLI::App& app) {
   cmd->add_option("-o,--output", a->out,
                   "The page to write (default: view.html next to the result)");
   cmd->add_option("--urdf", a->urdf,
-                  "The robot's URDF, for a model whose URDF is not found from the result (its q "
+                  "The robot's URDF, instead of the one the result's model describes (its q "
                   "must be the result's states q[0..nq-1], free-flyer root)");
   cmd->footer(
-      "Models with a URDF (rope_biped, floating_base) get the 3D view; every model gets the "
+      "Models that describe a URDF in the result get the 3D view; every model gets the "
       "plots. Environment: BELAY_VIEW_DIR (the directory of belay_view.js and viewer.html).");
   return [a] {
     const nlohmann::json result = view::load_result(a->file);

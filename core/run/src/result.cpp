@@ -93,6 +93,25 @@ json nlp_summary(nlp::StagedProblem& nlp) {
   return j;
 }
 
+namespace {
+
+// What a viewer draws (ocp/visual.hpp): the model's visual description, null without one, and
+// the surfaces of the terms. A model whose description fails (its URDF file gone since the solve)
+// gets null and the reason, rather than costing the result.
+json visual_json(const ocp::Problem& problem) {
+  json v = {{"model", nullptr}, {"surfaces", json::array()}};
+  try {
+    if (const auto model = problem.model().visual()) v["model"] = ocp::to_json(*model);
+  } catch (const std::exception& e) {
+    v["model_error"] = e.what();
+  }
+  for (const auto& term : problem.terms())
+    if (const auto surface = term->surface()) v["surfaces"].push_back(ocp::to_json(*surface));
+  return v;
+}
+
+}  // namespace
+
 json result_json(const Setup& setup, ocp::Discretization& disc, const nlp::Result& result,
                  const SolveInfo& info) {
   json j;
@@ -149,6 +168,7 @@ json result_json(const Setup& setup, ocp::Discretization& disc, const nlp::Resul
   j["states"] = states;
   j["controls"] = controls;
   j["quantities"] = quantities_json(setup.problem->model(), t);
+  j["visual"] = visual_json(*setup.problem);
   if (!setup.problem->schedule().empty()) {
     json spans = json::array();
     for (const auto& sp : setup.problem->schedule().spans())

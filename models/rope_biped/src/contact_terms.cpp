@@ -13,12 +13,6 @@ using sym::VectorX;
 
 namespace {
 
-Option family_option(const std::string& name) {
-  Option o = Option::string("family");
-  o.default_value(config::Value(name)).doc("Family name of the term in NLP size breakdowns");
-  return o;
-}
-
 std::array<double, 3> vec3(const config::Options& o, std::string_view key) {
   const auto v = o.get<std::vector<double>>(key);
   if (v.size() != 3) o.fail(key, "expected 3 numbers, got " + std::to_string(v.size()));
@@ -104,13 +98,13 @@ config::Schema TorqueRows::schema(Kind kind) {
       s.add(Option::string_vector("joints").doc(
           "Passive one-DoF joints (default: those with URDF effort limit 0); the free-flyer's 6 "
           "rows are always included"));
-      s.add(family_option("underactuation"));
+      s.add(ocp::family_option("underactuation"));
       break;
     case Kind::bounds:
       s.add(Option::string_vector("joints").doc("Joints (default: every actuated joint)"));
       s.add(ocp::numbers_option("lower").doc("Lower bounds (default: -URDF effort limit)"));
       s.add(ocp::numbers_option("upper").doc("Upper bounds (default: +URDF effort limit)"));
-      s.add(family_option("torque_bounds"));
+      s.add(ocp::family_option("torque_bounds"));
       break;
     case Kind::pull_only:
       s.add(Option::string("joint").default_value("rope_extension").doc("The rope's joint"));
@@ -118,7 +112,7 @@ config::Schema TorqueRows::schema(Kind kind) {
       s.add(Option::real("tolerance")
                 .default_value(0.0)
                 .doc("Upper bound of tau (0: the rope only pulls)"));
-      s.add(family_option("rope_pull_only"));
+      s.add(ocp::family_option("rope_pull_only"));
       break;
   }
   return s;
@@ -205,7 +199,7 @@ config::Schema PointFixed::schema() {
   s.add(Option::real_vector("position").doc("Its world position (3)"));
   s.add(Option::real_vector("q").doc(
       "Or a configuration (nq) whose forward kinematics gives the position, e.g. the initial q"));
-  s.add(family_option("anchor"));
+  s.add(ocp::family_option("anchor"));
   return s;
 }
 
@@ -259,7 +253,7 @@ config::Schema ContactSurface::schema() {
             .default_value(0.01)
             .doc("gap: the factor eps of eps (z - z_lo)(z - z_hi) >= 0 (paper eq. 29)"));
   s.add(Option::real("gap_upper").default_value(1e4).doc("gap: upper bound of that row"));
-  s.add(family_option("contact_surface"));
+  s.add(ocp::family_option("contact_surface"));
   return s;
 }
 
@@ -275,6 +269,19 @@ ContactSurface::ContactSurface(const config::Options& options)
   if (!gap_ && options.has("gap")) options.fail("gap", "only for surface: gap");
   if (gap_ && !(options.get<double>("relaxation") > 0))
     options.fail("relaxation", "must be positive");
+}
+
+std::optional<ocp::Surface> ContactSurface::surface() const {
+  const double len = std::sqrt(normal_[0] * normal_[0] + normal_[1] * normal_[1] +
+                               normal_[2] * normal_[2]);  // > 0, checked by the constructor
+  ocp::Surface s;
+  s.normal = {normal_[0] / len, normal_[1] / len, normal_[2] / len};
+  s.offset = offset_ / len;
+  if (gap_) {
+    const auto range = options_.get<config::Interval>("gap");
+    s.gap = std::array<double, 2>{range.lower, range.upper};
+  }
+  return s;
 }
 
 ocp::TermOutput ContactSurface::build(const ocp::Stage& stage) const {
@@ -310,7 +317,7 @@ config::Schema NoSlip::schema() {
   s.add(Option::real_vector("normal")
             .default_value({1.0, 0.0, 0.0})
             .doc("Surface normal (components tangential or normal)"));
-  s.add(family_option("no_slip"));
+  s.add(ocp::family_option("no_slip"));
   return s;
 }
 
@@ -378,7 +385,7 @@ config::Schema FrictionCone::schema() {
   s.add(Option::real("F_thr").default_value(0.0).min(0).doc("Least normal force"));
   s.add(Option::real("lower").default_value(-1000.0).doc(
       "Lower bound of every row (the paper code's caps; -.inf for none)"));
-  s.add(family_option("friction_cone"));
+  s.add(ocp::family_option("friction_cone"));
   return s;
 }
 
@@ -418,7 +425,7 @@ config::Schema NoForce::schema() {
   config::Schema s;
   s.add(ocp::placement_option("intervals"));
   s.add(Option::string("contact").required().doc("The contact without force (e.g. left)"));
-  s.add(family_option("flight"));
+  s.add(ocp::family_option("flight"));
   return s;
 }
 
@@ -449,7 +456,7 @@ config::Schema WorkspaceBox::schema() {
             .doc("The frame whose origin and axes the box is in (default: the base)"));
   s.add(Option::real_vector("lower").required().doc("Lower corner (3)"));
   s.add(Option::real_vector("upper").required().doc("Upper corner (3)"));
-  s.add(family_option("workspace"));
+  s.add(ocp::family_option("workspace"));
   return s;
 }
 

@@ -1,6 +1,9 @@
 #include "belay/models/floating_base.hpp"
 
+#include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 #include "belay/rbd.hpp"
@@ -318,6 +321,44 @@ VectorX FloatingBase::quantity(std::string_view name, const VectorX& x, const Ve
     if (name == p.name + "_velocity") return velocity(p.name, x);
   }
   return ocp::Model::quantity(name, x, u);
+}
+
+std::optional<ocp::ModelVisual> FloatingBase::visual() const {
+  ocp::ModelVisual v;
+  v.urdf_source = settings_.urdf_file.empty() ? "<string>" : settings_.urdf_file;
+  if (!settings_.urdf_xml.empty()) {
+    v.urdf = settings_.urdf_xml;
+  } else {
+    std::ifstream is(settings_.urdf_file, std::ios::binary);
+    if (!is) throw std::runtime_error(settings_.name + ": cannot read " + settings_.urdf_file);
+    std::ostringstream text;
+    text << is.rdbuf();
+    v.urdf = text.str();
+  }
+  v.contacts = settings_.contacts;
+  v.points = settings_.points;
+  auto has = [](const std::vector<NamedPoint>& list, std::string_view name) {
+    return std::any_of(list.begin(), list.end(),
+                       [&](const NamedPoint& p) { return p.name == name; });
+  };
+  if (has(settings_.points, "master_point")) {
+    if (has(settings_.points, "anchor"))
+      v.rope = ocp::ModelVisual::Rope{"master_point", "anchor"};
+    else if (has(settings_.contacts, "rope"))
+      v.rope = ocp::ModelVisual::Rope{"master_point", "rope"};
+  }
+  // The free-flyer root is joint 1 (checked by the constructor): q = [p, quaternion, joints].
+  const int offset = rbd_->joint(1).idx_q;
+  for (int i = 0; i < nq(); ++i) {
+    const std::string name = "q[" + std::to_string(i) + "]";
+    if (i < offset + 3)
+      v.base_position.push_back(name);
+    else if (i < offset + 7)
+      v.base_quaternion.push_back(name);
+    else
+      v.joint_positions.push_back(name);
+  }
+  return v;
 }
 
 FloatingBase::Settings rope_biped_settings() {

@@ -1,6 +1,6 @@
 // The 3D view: the URDF visuals at the world poses `belay view` computed for every node
-// (interpolated in between: positions linearly, orientations by slerp), the rope from the master
-// point to the anchor, the wall of the contact_surface terms with its gap, and the contact forces
+// (interpolated in between: positions linearly, orientations by slerp), the model's rope between
+// its two named points, the wall the terms publish (with its gap), and the contact forces
 // as arrows from each contact point, scaled by magnitude. World z is up.
 
 import {

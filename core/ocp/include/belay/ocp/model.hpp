@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "belay/ocp/variables.hpp"
+#include "belay/ocp/visual.hpp"
 #include "belay/sym/expr.hpp"
 
 namespace belay::ocp {
@@ -46,6 +47,13 @@ class Model {
   // Throws std::out_of_range listing quantities() for an unknown name.
   virtual sym::VectorX quantity(std::string_view name, const sym::VectorX& x,
                                 const sym::VectorX& u) const;
+
+  // ---- what a viewer draws ----------------------------------------------------------------
+  // A model with a body publishes how to draw it (its URDF, named contacts and points, and which
+  // states hold the configuration; see visual.hpp). core/run writes it into result.json, so
+  // that belay view needs neither this model's library nor its plugin name. nullopt (the
+  // default): nothing to draw, the viewer shows the plots only.
+  virtual std::optional<ModelVisual> visual() const { return std::nullopt; }
 };
 
 }  // namespace belay::ocp

@@ -15,6 +15,7 @@
 //   - box bounds on decision variables at that node.
 #pragma once
 
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -22,6 +23,7 @@
 
 #include "belay/ocp/horizon.hpp"
 #include "belay/ocp/variables.hpp"
+#include "belay/ocp/visual.hpp"
 #include "belay/sym/expr.hpp"
 
 namespace belay::ocp {
@@ -109,7 +111,7 @@ struct TermOutput {
 
 class Term {
  public:
-  static constexpr const char* plugin_interface = "belay::ocp::Term/1";
+  static constexpr const char* plugin_interface = "belay::ocp::Term/2";
   static constexpr const char* plugin_kind = "term";
 
   virtual ~Term() = default;
@@ -122,6 +124,9 @@ class Term {
   virtual void stage_params(int /*node*/, std::span<double> /*values*/) const {}
   virtual TermOutput build(const Stage& stage) const = 0;
   virtual std::vector<Box> boxes() const { return {}; }
+  // A term that keeps points on a plane (a wall, the ground) publishes it for viewers (see
+  // visual.hpp; core/run writes it into result.json). nullopt by default.
+  virtual std::optional<Surface> surface() const { return std::nullopt; }
 };
 
 }  // namespace belay::ocp

@@ -1,7 +1,8 @@
-// belay::run — writing a solve's result: one self-describing result.json (the
-// resolved config, plugins with versions, solver status and statistics, every
-// trajectory by name, the node times under "time", multipliers) plus one CSV
-// per trajectory, so that a plot, a comparison or a replay needs nothing else.
+// belay::run — writing a solve's result: one self-describing result.json (the resolved config,
+// plugins with versions, solver status and statistics, every trajectory by name, the node times
+// under "time", multipliers, and under "visual" what a viewer draws: the model's and the terms'
+// visual descriptions, see ocp/visual.hpp) plus one CSV per trajectory, so that a plot, a
+// comparison, a replay or a 3D view needs nothing else.
 #pragma once
 
 #include <filesystem>

@@ -29,7 +29,8 @@
 #include <vector>
 
 #include "belay/models/floating_base.hpp"
-#include "belay/terms/generic.hpp"
+#include "belay/ocp/options.hpp"
+#include "belay/ocp/term_base.hpp"
 
 namespace belay::models {
 
@@ -40,7 +41,7 @@ const char* contact_term_doc(std::string_view plugin);
 const FloatingBase& floating_base_of(const ocp::Stage& stage, const config::Options& options);
 
 // underactuation / torque_bounds / rope_pull_only: rows of tau.
-class TorqueRows : public terms::TermBase {
+class TorqueRows : public ocp::TermBase {
  public:
   enum class Kind { underactuation, bounds, pull_only };
   TorqueRows(Kind kind, const config::Options& options);
@@ -63,18 +64,20 @@ struct RopePullOnly : TorqueRows {
   static config::Schema schema() { return TorqueRows::schema(Kind::pull_only); }
 };
 
-class PointFixed : public terms::TermBase {
+class PointFixed : public ocp::TermBase {
  public:
   explicit PointFixed(const config::Options& options);
   static config::Schema schema();
   ocp::TermOutput build(const ocp::Stage& stage) const override;
 };
 
-class ContactSurface : public terms::TermBase {
+class ContactSurface : public ocp::TermBase {
  public:
   explicit ContactSurface(const config::Options& options);
   static config::Schema schema();
   ocp::TermOutput build(const ocp::Stage& stage) const override;
+  // The plane with a unit normal (n / |n|, d / |n|), and the gap of surface gap.
+  std::optional<ocp::Surface> surface() const override;
 
  private:
   std::array<double, 3> normal_{};
@@ -88,7 +91,7 @@ class ContactSurface : public terms::TermBase {
 // integrator moves the point by dt v + dt^2 a / 2), so imposing it at every node too makes the
 // equality Jacobian singular to about 1e-9 (docs/rappelling.md); imposing it at touch-down only
 // (placement action:NAME:first) keeps touch-down without impact.
-class NoSlip : public terms::TermBase {
+class NoSlip : public ocp::TermBase {
  public:
   explicit NoSlip(const config::Options& options);
   static config::Schema schema();
@@ -102,7 +105,7 @@ class NoSlip : public terms::TermBase {
 // surface pushes): f = (F.t, F.b, F.n) and
 //   [f_t - m f_n, -f_t - m f_n, f_b - m f_n, -f_b - m f_n, -f_n] in [lower, 0] (last: -F_thr),
 // m = mu * sqrt(2)/2 (pyramid inner, the paper's) or mu (outer).
-class FrictionCone : public terms::TermBase {
+class FrictionCone : public ocp::TermBase {
  public:
   explicit FrictionCone(const config::Options& options);
   static config::Schema schema();
@@ -113,14 +116,14 @@ class FrictionCone : public terms::TermBase {
   double m_ = 0, f_thr_ = 0, lower_ = 0;
 };
 
-class NoForce : public terms::TermBase {
+class NoForce : public ocp::TermBase {
  public:
   explicit NoForce(const config::Options& options);
   static config::Schema schema();
   ocp::TermOutput build(const ocp::Stage& stage) const override;
 };
 
-class WorkspaceBox : public terms::TermBase {
+class WorkspaceBox : public ocp::TermBase {
  public:
   explicit WorkspaceBox(const config::Options& options);
   static config::Schema schema();

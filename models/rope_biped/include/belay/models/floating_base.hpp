@@ -48,11 +48,9 @@ namespace belay::models {
 
 using Vector3X = Eigen::Matrix<sym::Expr, 3, 1>;
 
-// A named frame of the robot (a contact or a point of interest).
-struct NamedPoint {
-  std::string name;   // "left_foot"
-  std::string frame;  // URDF frame (link or joint) name
-};
+// A named frame of the robot (a contact or a point of interest): name ("left_foot") and URDF frame
+// (link or joint) name.
+using NamedPoint = ocp::NamedFrame;
 
 class FloatingBase : public ocp::Model {
  public:
@@ -86,6 +84,10 @@ class FloatingBase : public ocp::Model {
   std::vector<std::string> quantities() const override;
   sym::VectorX quantity(std::string_view name, const sym::VectorX& x,
                         const sym::VectorX& u) const override;
+  // The URDF (its text, read again if given as a file), the contacts and points, a rope from the
+  // point "master_point" to the point "anchor" (else to the contact "rope") when there are both,
+  // and q[0..2] base position, q[3..6] quaternion, q[7..nq-1] joints.
+  std::optional<ocp::ModelVisual> visual() const override;
 
   // ---- what terms use ----
   const rbd::Model& rbd() const { return *rbd_; }
