@@ -99,3 +99,40 @@ TEST_CASE("OptionError names its option", "[nlp][options]") {
   CHECK(std::string(e.what()) == "Toy option 'tol' must be positive");
   CHECK_THROWS_AS(throw e, std::invalid_argument);
 }
+
+namespace {
+// A backend with ConfiguredSolver's requirements: default constructor, set_option, schema() and
+// config_kinds.
+class ToySolver : public nlp::Solver {
+ public:
+  static constexpr nlp::ConfigOptionKinds config_kinds{
+      .backend = "Toy", .accepted = "a number", .booleans = false};
+  static cfg::Schema schema() {
+    return {cfg::Option::real("tol"), cfg::Option::boolean("verbose")};
+  }
+  std::string name() const override { return "toy"; }
+  void set_option(const std::string& name, const nlp::OptionValue& value) {
+    if (std::get<double>(value) <= 0) throw nlp::OptionError(name, "'" + name + "' must be > 0");
+    options[name] = value;
+  }
+  nlp::Result solve(nlp::Problem&, const nlp::Point*, const nlp::IterationCallback&) override {
+    return {};
+  }
+  nlp::OptionMap options;
+};
+}  // namespace
+
+TEST_CASE("ConfiguredSolver builds a backend from config options", "[nlp][options]") {
+  auto parse = [](const std::string& yaml) {
+    return cfg::validate(cfg::parse(yaml, "s.yaml"), ToySolver::schema(), "solver.options");
+  };
+  const nlp::ConfiguredSolver<ToySolver> s(parse("tol: 0.5"));
+  CHECK(s.name() == "toy");
+  CHECK(std::get<double>(s.options.at("tol")) == 0.5);
+  const auto refused = config_error([&] { nlp::ConfiguredSolver<ToySolver> t(parse("tol: -1")); });
+  CHECK(refused.key() == "solver.options.tol");
+  CHECK(refused.message() == "'tol' must be > 0");
+  const auto kind =
+      config_error([&] { nlp::ConfiguredSolver<ToySolver> t(parse("verbose: true")); });
+  CHECK(kind.message() == "an Toy option is a number, not a boolean");
+}
