@@ -1,6 +1,8 @@
 // nlp::set_options: a config's options reaching a backend's setter, and the errors at their line.
 #include <catch2/catch.hpp>
 
+#include <optional>
+
 #include <belay/config.hpp>
 
 #include "belay/nlp/options.hpp"
@@ -20,16 +22,15 @@ cfg::Options solver_options(const std::string& yaml) {
 
 const nlp::ConfigOptionKinds kinds{.backend = "Toy", .accepted = "a number or a string"};
 
-// A config error thrown by f.
+// The ConfigError f throws, if any.
 template <class F>
-cfg::ConfigError config_error(F&& f) {
+std::optional<cfg::ConfigError> refusal(F&& f) {
   try {
     f();
   } catch (const cfg::ConfigError& e) {
     return e;
   }
-  FAIL("no ConfigError thrown");
-  throw std::logic_error("unreachable");
+  return std::nullopt;
 }
 
 }  // namespace
@@ -66,31 +67,34 @@ TEST_CASE("set_options calls the setter once per option, in order", "[nlp][optio
 TEST_CASE("set_options reports refused values at their line", "[nlp][options]") {
   auto ignore = [](const std::string&, const nlp::OptionValue&) {};
   // A kind the backend does not take.
-  const auto list = config_error(
-      [&] { nlp::set_options(solver_options("tol: 1.0\nscale: [1, 2]"), kinds, ignore); });
-  CHECK(list.line() == 2);
-  CHECK(list.key() == "solver.options.scale");
-  CHECK(list.message() == "an Toy option is a number or a string, not a list of numbers");
+  const auto list =
+      refusal([&] { nlp::set_options(solver_options("tol: 1.0\nscale: [1, 2]"), kinds, ignore); });
+  REQUIRE(list);
+  CHECK(list->line() == 2);
+  CHECK(list->key() == "solver.options.scale");
+  CHECK(list->message() == "an Toy option is a number or a string, not a list of numbers");
 
   // Booleans refused when the backend has none.
   const nlp::ConfigOptionKinds no_bool{
       .backend = "Toy", .accepted = "a number or a name", .booleans = false};
   const auto b =
-      config_error([&] { nlp::set_options(solver_options("verbose: false"), no_bool, ignore); });
-  CHECK(b.line() == 1);
-  CHECK(b.message() == "an Toy option is a number or a name, not a boolean");
+      refusal([&] { nlp::set_options(solver_options("verbose: false"), no_bool, ignore); });
+  REQUIRE(b);
+  CHECK(b->line() == 1);
+  CHECK(b->message() == "an Toy option is a number or a name, not a boolean");
 
   // The backend's own refusal, with its message, at the option.
-  const auto refused = config_error([&] {
+  const auto refused = refusal([&] {
     nlp::set_options(solver_options("tol: 1.0\nmax_iter: -3"), kinds,
                      [](const std::string& name, const nlp::OptionValue& value) {
                        if (std::get_if<long>(&value) && std::get<long>(value) < 0)
                          throw nlp::OptionError(name, "Toy option '" + name + "' must be >= 0");
                      });
   });
-  CHECK(refused.line() == 2);
-  CHECK(refused.key() == "solver.options.max_iter");
-  CHECK(refused.message() == "Toy option 'max_iter' must be >= 0");
+  REQUIRE(refused);
+  CHECK(refused->line() == 2);
+  CHECK(refused->key() == "solver.options.max_iter");
+  CHECK(refused->message() == "Toy option 'max_iter' must be >= 0");
 }
 
 TEST_CASE("OptionError names its option", "[nlp][options]") {
@@ -129,10 +133,11 @@ TEST_CASE("ConfiguredSolver builds a backend from config options", "[nlp][option
   const nlp::ConfiguredSolver<ToySolver> s(parse("tol: 0.5"));
   CHECK(s.name() == "toy");
   CHECK(std::get<double>(s.options.at("tol")) == 0.5);
-  const auto refused = config_error([&] { nlp::ConfiguredSolver<ToySolver> t(parse("tol: -1")); });
-  CHECK(refused.key() == "solver.options.tol");
-  CHECK(refused.message() == "'tol' must be > 0");
-  const auto kind =
-      config_error([&] { nlp::ConfiguredSolver<ToySolver> t(parse("verbose: true")); });
-  CHECK(kind.message() == "an Toy option is a number, not a boolean");
+  const auto refused = refusal([&] { nlp::ConfiguredSolver<ToySolver> t(parse("tol: -1")); });
+  REQUIRE(refused);
+  CHECK(refused->key() == "solver.options.tol");
+  CHECK(refused->message() == "'tol' must be > 0");
+  const auto kind = refusal([&] { nlp::ConfiguredSolver<ToySolver> t(parse("verbose: true")); });
+  REQUIRE(kind);
+  CHECK(kind->message() == "an Toy option is a number, not a boolean");
 }
