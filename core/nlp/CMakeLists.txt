@@ -9,4 +9,5 @@ belay_add_library(nlp
     src/staged.cpp
     src/staged_view.cpp
     src/stage_structure.cpp
-  PUBLIC_DEPS belay::sym)
+    src/options.cpp
+  PUBLIC_DEPS belay::sym belay::config)

@@ -5,4 +5,5 @@ belay_add_test(test_nlp
     test_timed_problem.cpp
     test_derivative_check.cpp
     test_stage_structure.cpp
+    test_options.cpp
   LIBS belay::nlp)
