@@ -54,9 +54,7 @@ belay_add_test(test_trapezoidal SOURCES test_trapezoidal.cpp
        belay::run belay::plugin)
 if(TARGET test_trapezoidal)
   add_dependencies(test_trapezoidal belay_plugin_trapezoidal belay_plugin_multiple_shooting
-                   belay_plugin_rk4 belay_model_cart_pole belay_model_brachistochrone
-                   belay_term_initial_state belay_term_final_state belay_term_regularization
-                   belay_term_min_time)
+                   belay_plugin_integrators belay_plugin_classic_models belay_plugin_generic_terms)
   target_compile_definitions(test_trapezoidal PRIVATE
     BELAY_TEST_PLUGIN_DIR="${BELAY_PLUGIN_BUILD_DIR}" BELAY_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   if(TARGET belay_plugin_ipopt)
@@ -70,14 +68,9 @@ endif()
 belay_add_test(test_stage_configs SOURCES test_stage_configs.cpp LIBS belay::run belay::plugin)
 if(TARGET test_stage_configs)
   add_dependencies(test_stage_configs belay_plugin_multiple_shooting belay_plugin_direct_collocation
-                   belay_plugin_trapezoidal belay_plugin_rk4 belay_plugin_cvodes belay_plugin_ipopt
-                   belay_model_cart_pole belay_model_van_der_pol belay_model_brachistochrone
-                   belay_model_hanging_chain belay_model_rope_biped belay_term_initial_state
-                   belay_term_final_state belay_term_regularization belay_term_min_time
-                   belay_term_expression belay_term_tracking belay_term_bounds
-                   belay_term_underactuation belay_term_torque_bounds belay_term_rope_pull_only
-                   belay_term_point_fixed belay_term_contact_surface belay_term_no_slip
-                   belay_term_friction_cone belay_term_no_force belay_term_workspace_box)
+                   belay_plugin_trapezoidal belay_plugin_integrators belay_plugin_cvodes
+                   belay_plugin_ipopt belay_plugin_classic_models belay_plugin_generic_terms
+                   belay_plugin_rope_biped)
   target_compile_definitions(test_stage_configs PRIVATE
     BELAY_TEST_PLUGIN_DIR="${BELAY_PLUGIN_BUILD_DIR}" BELAY_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
