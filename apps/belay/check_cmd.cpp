@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include "belay/nlp/fingerprint.hpp"
 #include "belay/run/result.hpp"
 #include "belay/run/setup.hpp"
 #include "commands.hpp"
@@ -29,6 +30,7 @@ Command add_check(CLI::App& app) {
     run::Setup s = run::load_setup(a->file, a->sets, registry);
     auto disc = s.transcription->transcribe(*s.problem, s.integrator);
     nlohmann::json j = run::nlp_summary(disc->nlp());
+    j["fingerprint"] = nlp::fingerprint_hex(disc->nlp());
     if (a->json) {
       std::cout << j.dump(1) << "\n";
       return 0;
@@ -50,6 +52,7 @@ Command add_check(CLI::App& app) {
           st["max_stage_rows"].get<int>(), st["parameters"].get<int>());
     else
       std::cout << fmt::format("  stages       none: {}\n", st["reason"].get<std::string>());
+    std::cout << fmt::format("  fingerprint  {}\n", j["fingerprint"].get<std::string>());
     std::cout << "  rows per term family:\n";
     for (const auto& f : j["families"])
       std::cout << fmt::format("    {:<28} {:>6} rows {:>6} cost terms\n",

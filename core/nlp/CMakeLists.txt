@@ -9,5 +9,6 @@ belay_add_library(nlp
     src/staged.cpp
     src/staged_view.cpp
     src/stage_structure.cpp
+    src/fingerprint.cpp
     src/options.cpp
   PUBLIC_DEPS belay::sym belay::config)

@@ -5,5 +5,6 @@ belay_add_test(test_nlp
     test_timed_problem.cpp
     test_derivative_check.cpp
     test_stage_structure.cpp
+    test_fingerprint.cpp
     test_options.cpp
   LIBS belay::nlp)
