@@ -14,6 +14,8 @@ include(CMakePackageConfigHelpers)
 option(BELAY_BUILD_TESTS "Build the test suite" ON)
 option(BELAY_BUILD_BENCHMARKS "Build the benchmark programs" ON)
 option(BELAY_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+# libFuzzer harnesses of the loaders (fuzz/): needs clang; the "fuzz" preset sets it up.
+option(BELAY_BUILD_FUZZERS "Build the libFuzzer harnesses in fuzz/ (clang only)" OFF)
 # Shared by default: plugins and applications must share one instance of each
 # core library (core/sym's expression table, the plugin registry).
 option(BUILD_SHARED_LIBS "Build belay's libraries as shared libraries" ON)
@@ -87,6 +89,9 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/apps/belay/CMakeLists.txt)
 endif()
 if(BELAY_BUILD_TESTS)
   add_subdirectory(tests)
+endif()
+if(BELAY_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 
 # ---- package export: find_package(belay) and pkg-config ----

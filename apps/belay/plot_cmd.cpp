@@ -20,6 +20,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "belay/run/result_file.hpp"
 #include "commands.hpp"
 
 extern char** environ;
@@ -38,21 +39,7 @@ struct PlotArgs {
 
 // Throws std::invalid_argument, naming the file, unless it is a belay result.json.
 void check_result(const std::string& file) {
-  if (fs::is_directory(file))
-    throw std::invalid_argument(file + ": is a directory, not a result file");
-  std::ifstream is(file);
-  if (!is) throw std::invalid_argument(file + ": cannot open the result file");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(is);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw std::invalid_argument(file + ": not JSON (" + e.what() + ")");
-  }
-  const auto f = j.is_object() ? j.find("format") : j.end();
-  if (!j.is_object() || f == j.end() || !f->is_string() ||
-      f->get<std::string>().rfind("belay-result/", 0) != 0)
-    throw std::invalid_argument(file +
-                                ": not a belay result (no \"format\": \"belay-result/...\")");
+  (void)run::read_result(file);
 }
 
 std::string env_or(const char* name, const std::string& fallback) {

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "belay/run/replay.hpp"
+#include "belay/run/result_file.hpp"
 #include "commands.hpp"
 
 namespace belay::app {
@@ -32,14 +33,7 @@ Command add_replay(CLI::App& app) {
       "Evaluate the constraints of this config instead (e.g. the paper formulation, for "
       "a result of an improved option); its NLP must have the result's variables");
   return [a] {
-    std::ifstream is(a->file);
-    if (!is) throw std::invalid_argument(a->file + ": cannot open the file");
-    nlohmann::json result;
-    try {
-      result = nlohmann::json::parse(is);
-    } catch (const nlohmann::json::parse_error& e) {
-      throw std::invalid_argument(a->file + ": not JSON: " + e.what());
-    }
+    const nlohmann::json result = run::read_result(a->file);  // names the file when refused
     plugin::Registry registry;
     run::Setup s;
     try {

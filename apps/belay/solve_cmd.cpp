@@ -8,6 +8,8 @@
 #include <fmt/format.h>
 
 #include "belay/run/result.hpp"
+#include "belay/run/result_file.hpp"
+#include "belay/run/stop.hpp"
 #include "belay/run/setup.hpp"
 #include "commands.hpp"
 
@@ -20,6 +22,7 @@ struct SolveArgs {
   std::string out = "out";
   std::string warm;  // a result.json to start from
   bool warm_duals = false;
+  double time_limit = 0;  // s of wall time for the solve; 0: none
 };
 }  // namespace
 
@@ -35,6 +38,16 @@ Command add_solve(CLI::App& app) {
                   "guess, e.g. the solution of a relaxed problem with the same horizon");
   cmd->add_flag("--warm-duals", a->warm_duals,
                 "With --warm-start, also its multipliers (the problem must have the same rows)");
+  cmd->add_option("--time-limit", a->time_limit,
+                  "Stop the solve at the end of the iteration that passes S seconds of wall time: "
+                  "result.json then holds the last iterate, status time_limit, and the exit code "
+                  "is 124")
+      ->check(CLI::NonNegativeNumber);
+  cmd->footer(
+      "Exit codes: 0 converged, 1 failed (result.json marked failed), 2 bad input (nothing "
+      "solved), 124 time limit, 130 SIGINT, 143 SIGTERM. A first SIGINT or SIGTERM stops the "
+      "solve at the end of the current iteration and writes its last iterate (status "
+      "interrupted); a second one ends the process at once.");
   return [a] {
     const auto start = std::chrono::steady_clock::now();
     plugin::Registry registry;
@@ -53,11 +66,10 @@ Command add_solve(CLI::App& app) {
     std::cout.flush();
     std::optional<nlp::Point> warm;
     if (!a->warm.empty()) {
-      std::ifstream is(a->warm);
-      if (!is) throw std::invalid_argument(a->warm + ": cannot open the file");
+      const nlohmann::json saved = run::read_result(a->warm);  // names the file when refused
       try {
-        warm = run::warm_start_from(nlohmann::json::parse(is), nlp, a->warm_duals);
-      } catch (const std::exception& e) {  // not JSON, or not this problem's sizes
+        warm = run::warm_start_from(saved, nlp, a->warm_duals);
+      } catch (const std::exception& e) {  // not this problem's sizes
         throw std::invalid_argument(a->warm + ": " + e.what());
       }
       std::cout << fmt::format("belay: warm start from {}{}\n", a->warm,
@@ -65,8 +77,13 @@ Command add_solve(CLI::App& app) {
     } else if (a->warm_duals) {
       throw std::invalid_argument("--warm-duals needs --warm-start");
     }
-    nlp::Result r = s.solver->solve(nlp, warm ? &*warm : nullptr);
+    // From here to the written result a first SIGINT / SIGTERM stops the solve, not the process.
+    run::SolveStop stop(a->time_limit);
+    nlp::Result r = s.solver->solve(nlp, warm ? &*warm : nullptr, stop.callback());
+    // A signal that came after the backend converged does not undo the convergence.
+    const std::string stopped = r.stats.success ? std::string() : stop.status();
     run::SolveInfo info;
+    info.stopped = stopped;
     info.setup_time = setup_time;
     if (warm) {
       info.warm_start = std::filesystem::absolute(a->warm).string();
@@ -76,10 +93,14 @@ Command add_solve(CLI::App& app) {
     std::cout << fmt::format(
         "belay: {} after {} iterations, objective {:.10g}, violation {:.3g}, {:.3f} s ({:.3f} s in "
         "evaluations)\n",
-        r.stats.status, r.stats.iterations, r.stats.objective, r.stats.constraint_violation,
+        stopped.empty() ? r.stats.status : stopped + " (" + r.stats.status + ")",
+        r.stats.iterations, r.stats.objective, r.stats.constraint_violation,
         r.stats.wall_time, r.stats.eval_time);
     std::cout << fmt::format("belay: result written to {}/result.json{}\n", a->out,
-                             r.stats.success ? "" : " (marked failed)");
+                             r.stats.success  ? ""
+                             : stopped.empty() ? " (marked failed)"
+                                               : " (marked " + stopped + ")");
+    if (!stopped.empty()) return stop.exit_code();
     return r.stats.success ? 0 : 1;
   };
 }

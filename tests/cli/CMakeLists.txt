@@ -205,3 +205,20 @@ belay_cli_test(bench-no-runs 2 ARGS bench bench_empty.yaml MATCH "bench_empty.ya
 belay_cli_test(bench-optional 0 ARGS bench bench_optional.yaml --dry-run
   MATCH "note: solvers\\[1\\]: the nlp_solver plugin 'no_such_solver' is not installed"
         "ok, 2 runs")
+
+# Robustness (issue 16): interrupted and time-limited solves keep their last iterate, hostile
+# inputs are refused with exit 2, solves are reproducible; SolveStop and the limits of core/run.
+if(EXISTS /usr/bin/python3)
+  foreach(case interrupt sigterm time-limit reproducible hostile)
+    add_test(NAME cli:robust-${case}
+      COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/robust_test.py --belay $<TARGET_FILE:belay>
+              --source ${PROJECT_SOURCE_DIR} --work ${CMAKE_CURRENT_BINARY_DIR}/robust/${case} ${case})
+    set_tests_properties(cli:robust-${case} PROPERTIES TIMEOUT 400
+      ENVIRONMENT "BELAY_PLUGIN_PATH=${BELAY_PLUGIN_BUILD_DIR}")
+  endforeach()
+endif()
+belay_cli_test(robust-huge-horizon 2 ARGS check ${PROJECT_SOURCE_DIR}/benchmarks/problems/cart_pole.yaml
+  --set horizon.intervals=1000000000
+  MATCH "--set horizon.intervals=1000000000" "horizon.intervals" "about 5e\\+09 variables"
+        "more than this machine's memory")
+belay_add_test(test_run_robust SOURCES test_stop.cpp test_run_limits.cpp LIBS belay::run)

@@ -238,3 +238,28 @@ TEST_CASE("bench: a run over its time limit is reported as a timeout", "[cli][be
   CHECK(std::stod(rows[0].at("process_time_s")) < 5);
   CHECK(slurp(out / "results.md").find("timeout (0.5 s)") != std::string::npos);
 }
+
+TEST_CASE("bench: a run stopped at its time limit reports its last iterate", "[cli][bench]") {
+  // B4 with n = 8 under a limit that passes during its solve: SIGTERM, the run writes its last
+  // iterate (status interrupted) and the table shows the timeout with that objective.
+  const fs::path out = work / "timeout_iterate";
+  std::string log;
+  const int rc = shell("'" BELAY_EXE "' bench '" BELAY_CLI_DATA_DIR
+                       "/bench_timeout_iterate.yaml' -o '" +
+                           out.string() + "' --no-plots",
+                       log);
+  INFO(log);
+  CHECK(rc == 1);  // a run without a converged result
+  CHECK(log.find(": timeout after") != std::string::npos);
+  CHECK(log.find("last iterate: objective") != std::string::npos);
+  std::vector<std::string> header;
+  const auto rows = read_csv(out / "results.csv", header);
+  REQUIRE(rows.size() == 1);
+  CHECK(rows[0].at("status") == "timeout");
+  CHECK(rows[0].at("converged").empty());
+  CHECK_FALSE(rows[0].at("objective").empty());
+  CHECK_FALSE(rows[0].at("constraint_violation").empty());
+  CHECK(std::stoll(rows[0].at("iterations")) >= 1);
+  const std::string result = slurp(fs::path(rows[0].at("run_dir")) / "result.json");
+  CHECK(result.find("\"status\": \"interrupted\"") != std::string::npos);
+}

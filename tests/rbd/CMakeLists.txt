@@ -10,6 +10,7 @@ belay_add_test(test_rbd
     test_kinematics.cpp
     test_configuration.cpp
     test_urdf_errors.cpp
+    test_urdf_limits.cpp
   LIBS belay::rbd)
 if(TARGET test_rbd)
   target_compile_definitions(test_rbd PRIVATE BELAY_ROPE_BIPED_URDF="${BELAY_RBD_ROPE_BIPED_URDF}")

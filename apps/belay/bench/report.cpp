@@ -11,6 +11,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "belay/run/result_file.hpp"
+
 namespace belay::app::bench {
 
 namespace fs = std::filesystem;
@@ -119,12 +121,15 @@ Record read_record(const Run& run, const Outcome& outcome, const fs::path& dir) 
   r.dir = dir;
   using K = Outcome::Kind;
   const fs::path result = dir / "result.json";
-  if (outcome.kind == K::exited && fs::is_regular_file(result)) {
+  // A run stopped at its time limit (SIGTERM) or by an interrupt writes its last iterate: its
+  // objective and violation are reported with the outcome as status.
+  const bool stopped = outcome.kind == K::timeout || outcome.kind == K::interrupted;
+  if ((outcome.kind == K::exited || stopped) && fs::is_regular_file(result)) {
     try {
-      std::ifstream is(result);
-      const json j = json::parse(is);
-      r.has_result = true;
-      r.status = j.value("status", std::string("?"));
+      const json j = run::read_result(result);
+      r.has_result = !stopped;
+      r.status = stopped ? (outcome.kind == K::timeout ? "timeout" : "interrupted")
+                         : j.value("status", std::string("?"));
       r.converged = j.value("success", false);
       const json& st = j.at("stats");
       const json& nlp = j.at("nlp");
@@ -138,7 +143,7 @@ Record read_record(const Run& run, const Outcome& outcome, const fs::path& dir) 
       r.setup_time = number<double>(st, "setup_time");
       r.solve_time = number<double>(st, "wall_time");
       r.eval_time = number<double>(st, "eval_time");
-      return r;
+      if (!stopped) return r;
     } catch (const std::exception& e) {
       r = Record{};
       r.run = &run;
@@ -176,7 +181,11 @@ std::string progress_line(const Record& r, std::size_t done, std::size_t total) 
   if (r.has_result)
     what += fmt::format(" {} it {:.2f} s", r.iterations.value_or(0), r.solve_time.value_or(0));
   else if (r.outcome.kind == Outcome::Kind::timeout)
-    what += fmt::format(" after {:.1f} s", r.outcome.wall_time);
+    what += fmt::format(" after {:.1f} s", r.outcome.wall_time) +
+            (r.objective && r.violation
+                 ? fmt::format(", last iterate: objective {:.8g}, violation {:.1e}", *r.objective,
+                               *r.violation)
+                 : std::string());
   else
     what += fmt::format(" (log: {})", (r.dir / "log.txt").string());
   return fmt::format("[{}/{}] {}: {}", done, total, r.run->label, what);

@@ -104,7 +104,9 @@ std::vector<Outcome> run_jobs(const std::vector<Job>& jobs, int parallel,
   std::vector<Outcome> out(jobs.size());
   std::vector<Running> running;
   std::size_t next = 0;
-  const auto grace = 2s;  // between SIGTERM and SIGKILL
+  // Between SIGTERM and SIGKILL: a belay solve stops at the end of its current iteration and
+  // writes its last iterate (result.json) on SIGTERM; time for a long iteration and the write.
+  const auto grace = 5s;
   while (next < jobs.size() || !running.empty()) {
     const bool stopping = stop_signal != 0;
     if (stopping) was_interrupted = true;

@@ -24,8 +24,20 @@ Location at(const YAML::Mark& mark, const std::string& origin) {
   return loc;
 }
 
-Node convert(const YAML::Node& y, const std::string& origin, const Location& fallback) {
+// Counts the values converted: an alias is converted (copied) at every use, so a few lines of
+// aliases of aliases would otherwise expand to billions of nodes.
+struct Budget {
+  std::size_t left = max_config_nodes;
+};
+
+Node convert(const YAML::Node& y, const std::string& origin, const Location& fallback,
+             Budget& budget) {
   Location loc = at(y.Mark(), origin);
+  if (budget.left == 0)
+    throw ConfigError(loc, "",
+                      "more than " + std::to_string(max_config_nodes) +
+                          " values (aliases counted at every use): the limit for a config");
+  --budget.left;
   if (loc.line == 0) loc = fallback;
   switch (y.Type()) {
     case YAML::NodeType::Undefined:
@@ -38,7 +50,7 @@ Node convert(const YAML::Node& y, const std::string& origin, const Location& fal
     }
     case YAML::NodeType::Sequence: {
       Node n = Node::sequence({}, loc);
-      for (const auto& item : y) n.push_back(convert(item, origin, loc));
+      for (const auto& item : y) n.push_back(convert(item, origin, loc, budget));
       return n;
     }
     case YAML::NodeType::Map: {
@@ -53,7 +65,7 @@ Node convert(const YAML::Node& y, const std::string& origin, const Location& fal
               kloc, key,
               "duplicate key '" + key + "' (first given at " + prev->key_location.str() + ")");
         // An empty value ("key:") is marked by yaml-cpp at the next token; use the key instead.
-        Node value = convert(kv.second, origin, kloc);
+        Node value = convert(kv.second, origin, kloc, budget);
         if (value.is_null()) value.set_location(kloc);
         n.entries().push_back(MapEntry{key, kloc, std::move(value)});
       }
@@ -65,6 +77,10 @@ Node convert(const YAML::Node& y, const std::string& origin, const Location& fal
 
 // Key paths inside error messages of nested maps: prefix duplicate-key errors with the parents.
 Node parse_document(const std::string& text, const std::string& origin) {
+  if (yaml_nesting_depth(text) > max_config_depth)
+    throw ConfigError(Location{origin}, "",
+                      "nested deeper than " + std::to_string(max_config_depth) +
+                          " levels (the limit for a config)");
   YAML::Node y;
   try {
     y = YAML::Load(text);
@@ -74,10 +90,78 @@ Node parse_document(const std::string& text, const std::string& origin) {
     throw ConfigError(at(e.mark, origin), "", std::string("YAML error: ") + e.msg);
   }
   Location top{origin, 1, 1};
-  return convert(y, origin, top);
+  Budget budget;
+  return convert(y, origin, top, budget);
 }
 
 }  // namespace
+
+int yaml_nesting_depth(std::string_view text, int limit) {
+  std::vector<std::size_t> indents;  // the block levels open at the current line
+  int flow = 0, deepest = 0;
+  std::size_t scalar_indent = std::string_view::npos;  // inside a block scalar: its parent's
+  std::size_t pos = 0;
+  while (pos < text.size()) {
+    std::size_t end = text.find('\n', pos);
+    if (end == std::string_view::npos) end = text.size();
+    const std::string_view line = text.substr(pos, end - pos);
+    pos = end + 1;
+    std::size_t i = 0;
+    while (i < line.size() && line[i] == ' ') ++i;
+    if (i == line.size() || line[i] == '#' || line[i] == '\r') continue;  // blank or comment
+    if (scalar_indent != std::string_view::npos) {
+      if (i > scalar_indent) continue;  // text of the block scalar
+      scalar_indent = std::string_view::npos;
+    }
+    if (flow == 0) {
+      while (!indents.empty() && indents.back() > i) indents.pop_back();
+      if (indents.empty() || indents.back() < i) indents.push_back(i);
+    }
+    int dashes = 0;
+    char quote = 0;
+    char prev = ' ';
+    for (std::size_t j = i; j < line.size(); ++j) {
+      const char c = line[j];
+      if (quote != 0) {
+        if (quote == '"' && c == '\\')
+          ++j;
+        else if (c == quote)
+          quote = 0;
+        prev = c;
+        continue;
+      }
+      const bool token_start = prev == ' ' || prev == '\t' || prev == '[' || prev == '{' ||
+                               prev == ',' || prev == ':' || j == i;
+      if ((c == '"' || c == '\'') && token_start) {
+        quote = c;
+      } else if (c == '#' && (prev == ' ' || prev == '\t')) {
+        break;
+      } else if (c == '[' || c == '{') {
+        ++flow;
+      } else if ((c == ']' || c == '}') && flow > 0) {
+        --flow;
+      } else if (c == '-' && flow == 0 && (prev == ' ' || j == i) &&
+                 (j + 1 == line.size() || line[j + 1] == ' ')) {
+        ++dashes;  // a compact nested sequence entry "- - x"
+      }
+      prev = c;
+      const int depth = static_cast<int>(indents.size()) + dashes + flow;
+      if (depth > deepest) deepest = depth;
+      if (deepest > limit) return limit + 1;
+    }
+    // "key: |", "- >-": the lines indented deeper that follow are text.
+    if (flow == 0 && quote == 0) {
+      std::size_t k = line.find_last_not_of(" \t\r");
+      while (k != std::string_view::npos && k > i &&
+             (line[k] == '-' || line[k] == '+' || (line[k] >= '0' && line[k] <= '9')))
+        --k;
+      if (k != std::string_view::npos && (line[k] == '|' || line[k] == '>') &&
+          (k == i || line[k - 1] == ' '))
+        scalar_indent = i;
+    }
+  }
+  return deepest;
+}
 
 Node parse(std::string_view yaml, std::string origin) {
   return parse_document(std::string(yaml), origin);
@@ -94,6 +178,11 @@ Node load_file_raw(const std::filesystem::path& file) {
     throw ConfigError(Location{origin}, "",
                       std::string("cannot open config file: ") + std::strerror(err));
   }
+  const auto size = std::filesystem::file_size(file, ec);
+  if (!ec && size > max_config_bytes)
+    throw ConfigError(Location{origin}, "",
+                      "the file has " + std::to_string(size) + " bytes, more than the limit for a "
+                      "config (" + std::to_string(max_config_bytes) + " bytes)");
   std::ostringstream ss;
   ss << in.rdbuf();
   return parse_document(ss.str(), origin);

@@ -8,6 +8,7 @@
 
 #include "belay/config/json.hpp"
 #include "belay/config/load.hpp"
+#include "belay/run/environment.hpp"
 #include "belay/sym/function.hpp"
 
 namespace belay::run {
@@ -114,6 +115,12 @@ json result_json(const Setup& setup, ocp::Discretization& disc, const nlp::Resul
   const nlp::Stats& st = result.stats;
   j["status"] = st.status;
   j["success"] = st.success;
+  if (!info.stopped.empty()) {
+    j["status"] = info.stopped;
+    j["solver_status"] = st.status;
+    j["success"] = false;
+  }
+  j["environment"] = environment_json();
   j["acceptable"] = st.acceptable;
   j["stats"] = {{"iterations", st.iterations},
                 {"objective", finite_or_null(st.objective)},

@@ -5,6 +5,7 @@
 #include "belay/config/error.hpp"
 #include "belay/config/load.hpp"
 #include "belay/config/options.hpp"
+#include "belay/run/memory.hpp"
 
 namespace belay::run {
 
@@ -192,6 +193,11 @@ Setup build_setup(config::Node document, plugin::Registry& registry) {
     if (hz.dt_guess < b.lower || hz.dt_guess > b.upper)
       throw h.error("dt_guess", "outside dt_bounds");
   }
+  // Before anything of the horizon's size is allocated (guess, schedule, transcription).
+  if (const std::string why = nlp_too_large(
+          estimate_nlp(hz, p.states().size(), p.controls().size()), machine_memory_bytes());
+      !why.empty())
+    throw h.error("intervals", why);
   p.set_horizon(hz);
 
   // Schedule.

@@ -71,6 +71,10 @@ class Parser {
   Parser(std::string_view text, const NameLookup& lookup) : s_(text), lookup_(lookup) {}
 
   Expr run() {
+    if (s_.size() > max_formula_length)
+      fail_at("the formula has " + std::to_string(s_.size()) + " characters, more than the limit (" +
+                  std::to_string(max_formula_length) + ")",
+              max_formula_length);
     skip();
     if (pos_ >= s_.size()) fail("expected an expression but the formula is empty");
     Expr e = parse_or();
@@ -161,7 +165,22 @@ class Parser {
         return a;
     }
   }
+  // Every recursion of the grammar passes through parse_unary: counting its nesting bounds the
+  // parser's stack.
+  struct Level {
+    explicit Level(Parser& p) : p_(p) {
+      if (++p_.depth_ > max_formula_depth)
+        p_.fail("nested deeper than " + std::to_string(max_formula_depth) +
+                " levels (parentheses, prefix operators, powers, function calls)");
+    }
+    ~Level() { --p_.depth_; }
+    Level(const Level&) = delete;
+    Level& operator=(const Level&) = delete;
+    Parser& p_;
+  };
+
   Expr parse_unary() {
+    const Level level(*this);
     if (accept("-")) return -parse_unary();
     if (accept("+")) return parse_unary();
     if (peek("!") && !peek("!=")) {
@@ -312,6 +331,7 @@ class Parser {
   std::string_view s_;
   const NameLookup& lookup_;
   std::size_t pos_ = 0;
+  int depth_ = 0;  // parse_unary calls under way
 };
 
 }  // namespace

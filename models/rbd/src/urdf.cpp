@@ -300,8 +300,61 @@ class Builder {
 
 }  // namespace
 
+int xml_nesting_depth(std::string_view x, int limit) {
+  int depth = 0, deepest = 0;
+  std::size_t i = 0;
+  auto skip_past = [&](std::string_view end) {
+    const std::size_t at = x.find(end, i);
+    i = at == std::string_view::npos ? x.size() : at + end.size();
+  };
+  while (i < x.size()) {
+    const std::size_t lt = x.find('<', i);
+    if (lt == std::string_view::npos) break;
+    i = lt + 1;
+    const std::string_view rest = x.substr(i);
+    if (rest.starts_with("!--")) {
+      skip_past("-->");
+    } else if (rest.starts_with("![CDATA[")) {
+      skip_past("]]>");
+    } else if (rest.starts_with("?")) {
+      skip_past("?>");
+    } else if (rest.starts_with("!")) {
+      skip_past(">");  // <!DOCTYPE ...>: no elements inside that TinyXML would nest
+    } else if (rest.starts_with("/")) {
+      if (depth > 0) --depth;
+      skip_past(">");
+    } else {
+      // A start tag: up to its '>' outside quoted attribute values; "/>" closes it at once.
+      char quote = 0, prev = 0;
+      while (i < x.size()) {
+        const char c = x[i++];
+        if (quote != 0) {
+          if (c == quote) quote = 0;
+        } else if (c == '"' || c == '\'') {
+          quote = c;
+        } else if (c == '>') {
+          break;
+        }
+        prev = c;
+      }
+      if (prev != '/') {
+        if (++depth > deepest) deepest = depth;
+        if (deepest > limit) return limit + 1;
+      }
+    }
+  }
+  return deepest;
+}
+
 Model build_model_from_urdf_string(const std::string& xml, const UrdfOptions& options,
                                    const std::string& source_name) {
+  if (xml.size() > max_urdf_bytes)
+    throw ModelError(source_name + ": " + std::to_string(xml.size()) +
+                     " bytes, more than the limit for a URDF (" + std::to_string(max_urdf_bytes) +
+                     " bytes)");
+  if (xml_nesting_depth(xml) > max_urdf_depth)
+    throw ModelError(source_name + ": elements nested deeper than " +
+                     std::to_string(max_urdf_depth) + " levels (the limit for a URDF)");
   urdf::ModelInterfaceSharedPtr urdf = parse(xml, source_name);
   try {
     return Builder(*urdf, options, source_name).build();
@@ -320,6 +373,10 @@ Model build_model_from_urdf_file(const std::string& path, const UrdfOptions& opt
     throw ModelError(path + ": is a directory, not a URDF file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ModelError(path + ": cannot open URDF file");
+  if (const auto size = std::filesystem::file_size(path, ec); !ec && size > max_urdf_bytes)
+    throw ModelError(path + ": " + std::to_string(size) +
+                     " bytes, more than the limit for a URDF (" + std::to_string(max_urdf_bytes) +
+                     " bytes)");
   std::ostringstream ss;
   ss << in.rdbuf();
   if (in.bad()) throw ModelError(path + ": cannot read URDF file");

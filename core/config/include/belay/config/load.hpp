@@ -10,12 +10,28 @@
 
 namespace belay::config {
 
+/// Limits on what a config may ask of the parser, so that a hostile or broken file is refused with
+/// a ConfigError naming it instead of exhausting the stack (yaml-cpp and the conversion to Node
+/// recurse once per level) or the memory (an alias expanded again and again). The largest config
+/// of the project is a few KB, nested 7 deep, with a few hundred values.
+inline constexpr std::size_t max_config_bytes = std::size_t{4} << 20;  ///< a file, 4 MiB
+inline constexpr int max_config_depth = 64;  ///< block and flow collections inside each other
+inline constexpr std::size_t max_config_nodes = 200000;  ///< values, aliases counted expanded
+
+/// An upper estimate of the nesting of a YAML text without parsing it (linear, no recursion):
+/// indentation levels plus compact "- - " entries plus open flow brackets outside quotes and
+/// comments. Stops counting once `limit` is exceeded (returns limit + 1). Block scalars (| and >)
+/// are skipped.
+[[nodiscard]] int yaml_nesting_depth(std::string_view yaml, int limit = max_config_depth);
+
 /// Parses one YAML document from text. `origin` names it in locations (a file name, "<string>").
-/// Syntax errors and duplicate keys throw ConfigError with origin, line and column.
+/// Syntax errors and duplicate keys throw ConfigError with origin, line and column; so does a
+/// text nested deeper than max_config_depth or with more than max_config_nodes values.
 [[nodiscard]] Node parse(std::string_view yaml, std::string origin = "<string>");
 
-/// Reads one YAML file as is (no base overlay). A missing or unreadable file, a syntax error or a
-/// duplicate key throws ConfigError naming the file (and line, column).
+/// Reads one YAML file as is (no base overlay). A missing or unreadable file, one larger than
+/// max_config_bytes, a syntax error or a duplicate key throws ConfigError naming the file (and
+/// line, column).
 [[nodiscard]] Node load_file_raw(const std::filesystem::path& file);
 
 /// Reads a YAML file and resolves its base overlays: if the top-level map has a key `base` (a file

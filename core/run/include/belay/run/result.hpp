@@ -26,6 +26,10 @@ struct SolveInfo {
   std::optional<double> setup_time;
   std::string warm_start;   // the result.json the solve started from ("warm_start.file"), or ""
   bool warm_duals = false;  // it started from that result's multipliers too
+  // Why the solve was stopped before the backend ended it ("interrupted", "time_limit"; see
+  // SolveStop), or "". When set it is the result's "status" (and the backend's word moves to
+  // "solver_status"), "success" is false and the decision vector is the last iterate.
+  std::string stopped;
 };
 
 nlohmann::json result_json(const Setup& setup, ocp::Discretization& disc, const nlp::Result& result,

@@ -21,6 +21,7 @@
 // the name: a variable named "e" wins). Comparisons and logic yield 1 or 0 (see expr.hpp).
 #pragma once
 
+#include <cstddef>
 #include <functional>
 #include <optional>
 #include <stdexcept>
@@ -31,6 +32,14 @@
 #include "belay/sym/expr.hpp"
 
 namespace belay::sym {
+
+// Limits. A formula longer than max_formula_length characters is refused before it is read, and
+// one that nests parentheses, prefix operators ('-', '+', '!'), powers and function calls
+// deeper than max_formula_depth is refused when the parser reaches that depth (the parser
+// recurses once per level; each level takes a bounded, small stack frame): a ParseError naming
+// the limit, at the column where it was crossed. Formulas in configs are one line.
+inline constexpr std::size_t max_formula_length = 10000;
+inline constexpr int max_formula_depth = 200;
 
 // A formula that cannot be parsed. what() is "<reason> at column <c> in '<formula>'".
 class ParseError : public std::invalid_argument {

@@ -30,6 +30,12 @@
 // the free-flyer has infinite translation bounds and [-1.01, 1.01] on the
 // quaternion; missing values are +-infinity.
 //
+// Limits. Before any XML parser sees the text (TinyXML recurses once per element level, and
+// urdfdom parses the document twice), a linear scan refuses a document nested deeper than
+// max_urdf_depth elements, and a file or string larger than max_urdf_bytes is refused unread:
+// ModelError "<source>: ..." naming the limit. A URDF is 5 levels deep (robot, link, visual,
+// geometry, mesh); meshes are separate files.
+//
 // Errors are ModelError with the source (file name or "<string>"), the element
 // and the reason: a document that does not parse (urdfdom's own message is
 // included), a file that cannot be read (or is a directory), an unsupported joint type, more than
@@ -37,7 +43,9 @@
 // the root, non-finite or invalid numbers (negative mass, zero axis).
 #pragma once
 
+#include <cstddef>
 #include <string>
+#include <string_view>
 
 #include "belay/rbd/model.hpp"
 
@@ -50,6 +58,15 @@ struct UrdfOptions {
   std::string root_joint_name = "root_joint";  // name of the free-flyer root joint
   Eigen::Vector3d gravity{0.0, 0.0, -9.81};
 };
+
+inline constexpr std::size_t max_urdf_bytes = std::size_t{64} << 20;  // 64 MiB
+inline constexpr int max_urdf_depth = 64;
+
+// The deepest nesting of elements in an XML text, found without parsing it (comments, CDATA,
+// processing instructions, declarations and quoted attribute values are skipped; a malformed
+// text is counted as well as it goes). Stops counting once `limit` is exceeded (returns
+// limit + 1).
+int xml_nesting_depth(std::string_view xml, int limit = max_urdf_depth);
 
 Model build_model_from_urdf_file(const std::string& path, const UrdfOptions& options = {});
 Model build_model_from_urdf_string(const std::string& xml, const UrdfOptions& options = {},
