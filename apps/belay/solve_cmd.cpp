@@ -9,8 +9,8 @@
 
 #include "belay/run/result.hpp"
 #include "belay/run/result_file.hpp"
-#include "belay/run/stop.hpp"
 #include "belay/run/setup.hpp"
+#include "belay/run/stop.hpp"
 #include "commands.hpp"
 
 namespace belay::app {
@@ -94,10 +94,10 @@ Command add_solve(CLI::App& app) {
         "belay: {} after {} iterations, objective {:.10g}, violation {:.3g}, {:.3f} s ({:.3f} s in "
         "evaluations)\n",
         stopped.empty() ? r.stats.status : stopped + " (" + r.stats.status + ")",
-        r.stats.iterations, r.stats.objective, r.stats.constraint_violation,
-        r.stats.wall_time, r.stats.eval_time);
+        r.stats.iterations, r.stats.objective, r.stats.constraint_violation, r.stats.wall_time,
+        r.stats.eval_time);
     std::cout << fmt::format("belay: result written to {}/result.json{}\n", a->out,
-                             r.stats.success  ? ""
+                             r.stats.success   ? ""
                              : stopped.empty() ? " (marked failed)"
                                                : " (marked " + stopped + ")");
     if (!stopped.empty()) return stop.exit_code();

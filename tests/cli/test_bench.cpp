@@ -244,10 +244,10 @@ TEST_CASE("bench: a run stopped at its time limit reports its last iterate", "[c
   // iterate (status interrupted) and the table shows the timeout with that objective.
   const fs::path out = work / "timeout_iterate";
   std::string log;
-  const int rc = shell("'" BELAY_EXE "' bench '" BELAY_CLI_DATA_DIR
-                       "/bench_timeout_iterate.yaml' -o '" +
-                           out.string() + "' --no-plots",
-                       log);
+  const int rc =
+      shell("'" BELAY_EXE "' bench '" BELAY_CLI_DATA_DIR "/bench_timeout_iterate.yaml' -o '" +
+                out.string() + "' --no-plots",
+            log);
   INFO(log);
   CHECK(rc == 1);  // a run without a converged result
   CHECK(log.find(": timeout after") != std::string::npos);

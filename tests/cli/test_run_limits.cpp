@@ -17,7 +17,7 @@ TEST_CASE("NLP estimate: sizes from the horizon and the model", "[run][memory]")
   belay::ocp::Horizon h;
   h.intervals = 100;
   const run::NlpEstimate e = run::estimate_nlp(h, 4, 1);  // the cart-pole
-  CHECK(e.variables == 101 * 4 + 100);                      // 504, as multiple shooting has
+  CHECK(e.variables == 101 * 4 + 100);                    // 504, as multiple shooting has
   CHECK(e.constraints == 400);
   CHECK(e.jacobian_nonzeros == 800);
   CHECK(e.bytes == 200 * 504 + 100 * 400 + 32 * 800);
@@ -61,8 +61,9 @@ TEST_CASE("result reader: JSON nesting depth", "[run][result]") {
 }
 
 TEST_CASE("result reader: refuses deep, non-JSON and non-result texts", "[run][result]") {
-  CHECK_THROWS_WITH(run::parse_result(std::string(100000, '[') + std::string(100000, ']'), "r.json"),
-                    Contains("r.json: nested deeper than 64"));
+  CHECK_THROWS_WITH(
+      run::parse_result(std::string(100000, '[') + std::string(100000, ']'), "r.json"),
+      Contains("r.json: nested deeper than 64"));
   CHECK_THROWS_WITH(run::parse_result("{", "r.json"), Contains("r.json: not JSON"));
   CHECK_THROWS_WITH(run::parse_result("[1]", "r.json"), Contains("r.json: not a belay result"));
   CHECK_THROWS_WITH(run::parse_result("{\"format\": 3}", "r.json"), Contains("not a belay result"));

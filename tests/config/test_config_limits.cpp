@@ -36,7 +36,8 @@ TEST_CASE("config limits: nesting depth estimates", "[config][limits]") {
   CHECK(cfg::yaml_nesting_depth(std::string(100000, '['), 64) == 65);
 }
 
-TEST_CASE("config limits: the project's own configs are well within the limit", "[config][limits]") {
+TEST_CASE("config limits: the project's own configs are well within the limit",
+          "[config][limits]") {
   const fs::path root = fs::path(BELAY_SOURCE_DIR);
   int deepest = 0;
   for (const char* dir : {"examples", "benchmarks/problems"})

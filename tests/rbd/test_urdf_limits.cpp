@@ -44,8 +44,8 @@ TEST_CASE("urdf limits: a deeply nested URDF is refused, not a stack overflow",
 
 TEST_CASE("urdf limits: a file larger than the limit is refused unread", "[rbd][urdf][limits]") {
   std::random_device rd;
-  const auto p = std::filesystem::temp_directory_path() /
-                 ("belay_big_" + std::to_string(rd()) + ".urdf");
+  const auto p =
+      std::filesystem::temp_directory_path() / ("belay_big_" + std::to_string(rd()) + ".urdf");
   {
     std::ofstream os(p);
     const std::string comment = "<!--" + std::string(4096, 'x') + "-->\n";

@@ -181,8 +181,10 @@ Node load_file_raw(const std::filesystem::path& file) {
   const auto size = std::filesystem::file_size(file, ec);
   if (!ec && size > max_config_bytes)
     throw ConfigError(Location{origin}, "",
-                      "the file has " + std::to_string(size) + " bytes, more than the limit for a "
-                      "config (" + std::to_string(max_config_bytes) + " bytes)");
+                      "the file has " + std::to_string(size) +
+                          " bytes, more than the limit for a "
+                          "config (" +
+                          std::to_string(max_config_bytes) + " bytes)");
   std::ostringstream ss;
   ss << in.rdbuf();
   return parse_document(ss.str(), origin);

@@ -20,8 +20,8 @@ namespace belay::run {
 namespace {
 
 bool names_blas(std::string_view file) {
-  static constexpr std::array<std::string_view, 6> stems = {
-      "libblas", "libopenblas", "liblapack", "libmkl", "libblis", "libatlas"};
+  static constexpr std::array<std::string_view, 6> stems = {"libblas", "libopenblas", "liblapack",
+                                                            "libmkl",  "libblis",     "libatlas"};
   return std::any_of(stems.begin(), stems.end(),
                      [&](std::string_view s) { return file.substr(0, s.size()) == s; });
 }
@@ -59,8 +59,7 @@ nlohmann::json environment_json() {
 #endif
   j["build_type"] = BELAY_BUILD_TYPE;
   struct utsname u {};
-  if (uname(&u) == 0)
-    j["system"] = std::string(u.sysname) + " " + u.release + " " + u.machine;
+  if (uname(&u) == 0) j["system"] = std::string(u.sysname) + " " + u.release + " " + u.machine;
   j["blas"] = loaded_blas();
   return j;
 }

@@ -56,13 +56,13 @@ std::string nlp_too_large(const NlpEstimate& e, std::uint64_t memory) {
   char sizes[96];
   std::snprintf(sizes, sizeof sizes, "about %.3g variables and %.3g constraints", e.variables,
                 e.constraints);
-  if (e.variables > INT_MAX || e.constraints > INT_MAX || e.jacobian_nonzeros > INT_MAX)
-    return std::string("the NLP would have ") + sizes +
-           ", more than the NLP interface can index (" + std::to_string(INT_MAX) + ")";
   if (memory > 0 && e.bytes > static_cast<double>(memory))
     return std::string("the NLP would have ") + sizes + " and need at least " +
            format_bytes(e.bytes) + ", more than this machine's memory (" +
            format_bytes(static_cast<double>(memory)) + ")";
+  if (e.variables > INT_MAX || e.constraints > INT_MAX || e.jacobian_nonzeros > INT_MAX)
+    return std::string("the NLP would have ") + sizes +
+           ", more than the NLP interface can index (" + std::to_string(INT_MAX) + ")";
   return "";
 }
 

@@ -72,8 +72,8 @@ class Parser {
 
   Expr run() {
     if (s_.size() > max_formula_length)
-      fail_at("the formula has " + std::to_string(s_.size()) + " characters, more than the limit (" +
-                  std::to_string(max_formula_length) + ")",
+      fail_at("the formula has " + std::to_string(s_.size()) +
+                  " characters, more than the limit (" + std::to_string(max_formula_length) + ")",
               max_formula_length);
     skip();
     if (pos_ >= s_.size()) fail("expected an expression but the formula is empty");

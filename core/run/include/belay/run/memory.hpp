@@ -20,7 +20,7 @@
 
 namespace belay::run {
 
-inline constexpr double bytes_per_variable = 200;   // ~25 doubles
+inline constexpr double bytes_per_variable = 200;    // ~25 doubles
 inline constexpr double bytes_per_constraint = 100;  // ~12 doubles
 inline constexpr double bytes_per_nonzero = 32;      // value, row, column, a factor's share
 
