@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <string_view>
 
+#include <nlohmann/json.hpp>
+
 #include "belay/config/error.hpp"
 #include "belay/config/json.hpp"
 #include "belay/config/load.hpp"

@@ -20,6 +20,10 @@ Node Node::scalar(std::string text, Location location, bool quoted) {
   return n;
 }
 
+Node Node::sequence() {
+  return Node(Kind::sequence);
+}
+
 Node Node::sequence(std::vector<Node> items, Location location) {
   Node n(Kind::sequence, std::move(location));
   n.items_ = std::move(items);

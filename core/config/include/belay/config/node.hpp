@@ -28,15 +28,18 @@ class Node {
   [[nodiscard]] static Node null(Location location = {});
   /// A scalar from its text. `quoted` scalars ("3", 'true') are strings, never numbers or booleans.
   [[nodiscard]] static Node scalar(std::string text, Location location = {}, bool quoted = false);
-  [[nodiscard]] static Node sequence(std::vector<Node> items = {}, Location location = {});
+  // Two overloads, not a default `items = {}`: clang instantiates that argument's destructor while
+  // MapEntry is still incomplete (the libFuzzer build uses clang).
+  [[nodiscard]] static Node sequence();
+  [[nodiscard]] static Node sequence(std::vector<Node> items, Location location = {});
   [[nodiscard]] static Node map(Location location = {});
   /// Values built in code: the text is what YAML would parse back to the same value.
   [[nodiscard]] static Node from(bool value);
-  [[nodiscard]] static Node from(int value) { return from(static_cast<std::int64_t>(value)); }
+  [[nodiscard]] static Node from(int value);
   [[nodiscard]] static Node from(std::int64_t value);
   [[nodiscard]] static Node from(double value);
   [[nodiscard]] static Node from(std::string value);  ///< a quoted (string) scalar
-  [[nodiscard]] static Node from(const char* value) { return from(std::string(value)); }
+  [[nodiscard]] static Node from(const char* value);
   [[nodiscard]] static Node from(const std::vector<double>& values);
   [[nodiscard]] static Node from(const std::vector<std::string>& values);
 
@@ -92,5 +95,14 @@ struct MapEntry {
   Location key_location;
   Node value;
 };
+
+// Defined here, where MapEntry is complete: clang instantiates Node's destructor (hence
+// ~vector<MapEntry>) for a Node returned by a function defined inside the class.
+inline Node Node::from(int value) {
+  return from(static_cast<std::int64_t>(value));
+}
+inline Node Node::from(const char* value) {
+  return from(std::string(value));
+}
 
 }  // namespace belay::config

@@ -62,8 +62,8 @@ class Options {
   [[nodiscard]] const Entry* find(std::string_view name) const;
   [[nodiscard]] const std::vector<Entry>& entries() const { return entries_; }
   [[nodiscard]] std::vector<std::string> names() const;
-  [[nodiscard]] std::size_t size() const { return entries_.size(); }
-  [[nodiscard]] bool empty() const { return entries_.empty(); }
+  [[nodiscard]] std::size_t size() const;
+  [[nodiscard]] bool empty() const;
 
   /// Where the option's value came from (for a default: where this map is).
   [[nodiscard]] const Location& location(std::string_view name) const;
@@ -111,6 +111,14 @@ struct Options::Entry {
   Location location;
   bool is_default = false;
 };
+
+// Defined where Entry is complete (clang instantiates vector<Entry>::size() at its first use).
+inline std::size_t Options::size() const {
+  return entries_.size();
+}
+inline bool Options::empty() const {
+  return entries_.empty();
+}
 
 template <class V>
 Options& Options::set(std::string name, V&& value, Location location, bool is_default) {
