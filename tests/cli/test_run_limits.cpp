@@ -65,6 +65,13 @@ TEST_CASE("result reader: refuses deep, non-JSON and non-result texts", "[run][r
       run::parse_result(std::string(100000, '[') + std::string(100000, ']'), "r.json"),
       Contains("r.json: nested deeper than 64"));
   CHECK_THROWS_WITH(run::parse_result("{", "r.json"), Contains("r.json: not JSON"));
+  // Found by fuzz/result_fuzzer (fuzz/corpus/result/crash-number-overflow.json): nlohmann's
+  // out_of_range for a number beyond a double escaped as another exception type.
+  CHECK_THROWS_AS(
+      run::parse_result("{\"format\": \"belay-result/1\", \"time\": [0, 0.5e9999999]}", "r.json"),
+      std::invalid_argument);
+  CHECK_THROWS_WITH(run::parse_result("[1e99999999999999999999]", "r.json"),
+                    Contains("r.json: not JSON") && Contains("number overflow"));
   CHECK_THROWS_WITH(run::parse_result("[1]", "r.json"), Contains("r.json: not a belay result"));
   CHECK_THROWS_WITH(run::parse_result("{\"format\": 3}", "r.json"), Contains("not a belay result"));
   const auto j = run::parse_result("{\"format\": \"belay-result/1\", \"x\": [1, 2]}", "r.json");

@@ -38,7 +38,8 @@ nlohmann::json parse_result(std::string_view text, const std::string& source) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
+    // parse_error, and out_of_range for a number too large for a double (found by fuzzing)
     throw std::invalid_argument(source + ": not JSON (" + e.what() + ")");
   }
   const auto f = j.is_object() ? j.find("format") : j.end();
