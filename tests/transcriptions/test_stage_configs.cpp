@@ -93,17 +93,18 @@ TEST_CASE("stage structure of B1-B4 under every transcription", "[stages][transc
 }
 
 TEST_CASE("stage structure of the rappelling jump", "[stages][rope_biped]") {
-  // The improved jump (the main job's) and the paper's formulation: 100 stages, per-interval dt.
+  // The improved jump (the main job's) and the paper's formulation: per-interval dt.
   check_exact("examples/rappelling/jump_improved.yaml", {}, true);
   check_exact("examples/rappelling/jump.yaml", {}, true);
   Loaded l = load("examples/rappelling/jump_improved.yaml");
   const nlp::StageStructure* ss = l.disc->nlp().stage_structure();
   REQUIRE(ss != nullptr);
+  CHECK(ss->n_stages() == 100);  // 99 intervals
   const nlp::StageInfo& s = ss->stage(10);
   CHECK(s.x.size == 33);
-  CHECK(s.u.size == 27);  // 26 controls and dt
+  CHECK(s.u.size == 26);  // 25 controls and dt
   CHECK(s.dynamics_rows.size() == 33);
-  CHECK(ss->stage(100).u.size == 0);
+  CHECK(ss->stage(99).u.size == 0);
 }
 
 TEST_CASE("stage structure: dt_per_action rows couple stages and are named",
