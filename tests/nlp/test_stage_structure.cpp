@@ -257,3 +257,16 @@ TEST_CASE("stage structure: non-finite values are reported", "[nlp][stages]") {
   wrong.pop_back();
   CHECK_THROWS_AS(ss->eval_values(random_vector(Chain::n, 4), wrong), std::invalid_argument);
 }
+
+TEST_CASE("stage structure: a moved problem keeps its view", "[nlp][stages]") {
+  Chain c;
+  c.nlp.finalize();
+  StagedProblem moved(std::move(c.nlp));
+  nlp::StageStructure* ss = moved.stage_structure();
+  REQUIRE(ss != nullptr);
+  const auto x = random_vector(Chain::n, 9);
+  const auto lambda = random_vector(moved.n_con(), 10);
+  const auto check = nlp::compare_stage_structure(moved, x, 1.0, lambda);
+  CHECK(check.partition);
+  CHECK(check.max_error() < 1e-14);
+}

@@ -31,6 +31,34 @@ StagedProblem::StagedProblem(int n_var)
 
 StagedProblem::~StagedProblem() = default;
 
+// The stage view refers to its problem: it follows a move.
+StagedProblem::StagedProblem(StagedProblem&& other) noexcept
+    : Problem(std::move(other)),
+      n_var_(other.n_var_),
+      n_con_(other.n_con_),
+      finalized_(other.finalized_),
+      has_hessian_(other.has_hessian_),
+      x_lb_(std::move(other.x_lb_)),
+      x_ub_(std::move(other.x_ub_)),
+      x0_(std::move(other.x0_)),
+      g_lb_(std::move(other.g_lb_)),
+      g_ub_(std::move(other.g_ub_)),
+      var_blocks_(std::move(other.var_blocks_)),
+      blocks_(std::move(other.blocks_)),
+      instances_(std::move(other.instances_)),
+      jac_(std::move(other.jac_)),
+      hess_(std::move(other.hess_)),
+      z_(std::move(other.z_)),
+      out_(std::move(other.out_)),
+      work_(std::move(other.work_)),
+      stage_decl_(std::move(other.stage_decl_)),
+      stage_params_(other.stage_params_),
+      explicit_dynamics_(other.explicit_dynamics_),
+      view_(std::move(other.view_)),
+      view_error_(std::move(other.view_error_)) {
+  if (view_) view_->rebind(*this);
+}
+
 void StagedProblem::declare_stages(std::vector<StageDeclaration> stages, Range parameters,
                                    bool explicit_dynamics) {
   if (finalized_) throw std::logic_error("nlp::StagedProblem: declare_stages after finalize");

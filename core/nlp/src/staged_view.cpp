@@ -136,8 +136,8 @@ void StagedView::check_explicit() const {
     hits[k].assign(s.dynamics_rows.size(), 0);
   }
   for (const Placed& pl : placed_) {
-    const auto& in = p_.instances_[static_cast<std::size_t>(pl.instance)];
-    const auto& blk = p_.blocks_[static_cast<std::size_t>(in.block)];
+    const auto& in = p_->instances_[static_cast<std::size_t>(pl.instance)];
+    const auto& blk = p_->blocks_[static_cast<std::size_t>(in.block)];
     const StageInfo& s = stages_[static_cast<std::size_t>(pl.stage)];
     auto is_next = [&](int local) {
       const int c = pl.col[static_cast<std::size_t>(local)];
@@ -168,24 +168,24 @@ void StagedView::check_sizes(const std::vector<StageBlocks>& blocks) const {
 }
 
 bool StagedView::eval_values(std::span<const double> x, std::vector<StageBlocks>& blocks) {
-  p_.check_finalized("stage_structure()->eval_values");
+  p_->check_finalized("stage_structure()->eval_values");
   check_sizes(blocks);
   for (StageBlocks& b : blocks) b.cost = 0;
   for (const Placed& pl : placed_) {
-    const auto& in = p_.instances_[static_cast<std::size_t>(pl.instance)];
-    const auto& blk = p_.blocks_[static_cast<std::size_t>(in.block)];
+    const auto& in = p_->instances_[static_cast<std::size_t>(pl.instance)];
+    const auto& blk = p_->blocks_[static_cast<std::size_t>(in.block)];
     StageBlocks& b = blocks[static_cast<std::size_t>(pl.stage)];
-    if (blk.has_cost) b.cost += *p_.eval_instance(in, StagedProblem::Part::cost, x);
+    if (blk.has_cost) b.cost += *p_->eval_instance(in, StagedProblem::Part::cost, x);
     if (blk.ng > 0)
-      p_.eval_instance(in, StagedProblem::Part::rows, x,
-                       (pl.dynamics ? b.dynamics : b.g).data() + pl.row_pos);
+      p_->eval_instance(in, StagedProblem::Part::rows, x,
+                        (pl.dynamics ? b.dynamics : b.g).data() + pl.row_pos);
   }
   return std::all_of(blocks.begin(), blocks.end(),
                      [](const StageBlocks& b) { return finite(b, true, false, false); });
 }
 
 bool StagedView::eval_jacobians(std::span<const double> x, std::vector<StageBlocks>& blocks) {
-  p_.check_finalized("stage_structure()->eval_jacobians");
+  p_->check_finalized("stage_structure()->eval_jacobians");
   check_sizes(blocks);
   for (StageBlocks& b : blocks) {
     b.dynamics_jacobian.setZero();
@@ -193,17 +193,17 @@ bool StagedView::eval_jacobians(std::span<const double> x, std::vector<StageBloc
     b.gradient.setZero();
   }
   for (const Placed& pl : placed_) {
-    const auto& in = p_.instances_[static_cast<std::size_t>(pl.instance)];
-    const auto& blk = p_.blocks_[static_cast<std::size_t>(in.block)];
+    const auto& in = p_->instances_[static_cast<std::size_t>(pl.instance)];
+    const auto& blk = p_->blocks_[static_cast<std::size_t>(in.block)];
     StageBlocks& b = blocks[static_cast<std::size_t>(pl.stage)];
     if (blk.has_cost) {
-      const double* v = p_.eval_instance(in, StagedProblem::Part::gradient, x);
+      const double* v = p_->eval_instance(in, StagedProblem::Part::gradient, x);
       for (std::size_t n = 0; n < blk.grad_col.size(); ++n)
         b.gradient[pl.col[static_cast<std::size_t>(blk.grad_col[n])]] += v[n];
     }
     if (blk.ng > 0) {
       Eigen::MatrixXd& J = pl.dynamics ? b.dynamics_jacobian : b.g_jacobian;
-      const double* v = p_.eval_instance(in, StagedProblem::Part::jacobian, x);
+      const double* v = p_->eval_instance(in, StagedProblem::Part::jacobian, x);
       for (std::size_t n = 0; n < blk.jac_row.size(); ++n)
         J(pl.row_pos + blk.jac_row[n], pl.col[static_cast<std::size_t>(blk.jac_col[n])]) += v[n];
     }
@@ -214,17 +214,17 @@ bool StagedView::eval_jacobians(std::span<const double> x, std::vector<StageBloc
 
 bool StagedView::eval_hessians(std::span<const double> x, double sigma,
                                std::span<const double> lambda, std::vector<StageBlocks>& blocks) {
-  p_.check_finalized("stage_structure()->eval_hessians");
+  p_->check_finalized("stage_structure()->eval_hessians");
   check_sizes(blocks);
-  if (!p_.has_hessian_) return false;
+  if (!p_->has_hessian_) return false;
   for (StageBlocks& b : blocks) b.hessian.setZero();
   for (const Placed& pl : placed_) {
-    const auto& in = p_.instances_[static_cast<std::size_t>(pl.instance)];
-    const auto& blk = p_.blocks_[static_cast<std::size_t>(in.block)];
+    const auto& in = p_->instances_[static_cast<std::size_t>(pl.instance)];
+    const auto& blk = p_->blocks_[static_cast<std::size_t>(in.block)];
     if (blk.hess_row.empty()) continue;
     Eigen::MatrixXd& H = blocks[static_cast<std::size_t>(pl.stage)].hessian;
-    const double* v = p_.eval_instance(in, StagedProblem::Part::hessian, x, nullptr, sigma,
-                                       in.row0 >= 0 ? lambda.data() + in.row0 : nullptr);
+    const double* v = p_->eval_instance(in, StagedProblem::Part::hessian, x, nullptr, sigma,
+                                        in.row0 >= 0 ? lambda.data() + in.row0 : nullptr);
     for (std::size_t n = 0; n < blk.hess_row.size(); ++n) {
       const int a = pl.col[static_cast<std::size_t>(blk.hess_row[n])];
       const int c = pl.col[static_cast<std::size_t>(blk.hess_col[n])];

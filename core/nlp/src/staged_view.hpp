@@ -18,6 +18,9 @@ class StagedView final : public StageStructure {
   // std::logic_error if the problem promised explicit dynamics and the pattern says otherwise.
   static std::unique_ptr<StagedView> place(StagedProblem& problem, std::string& why);
 
+  // After the problem moved (StagedProblem's move constructor and assignment).
+  void rebind(StagedProblem& problem) { p_ = &problem; }
+
   int n_stages() const override { return static_cast<int>(stages_.size()); }
   const StageInfo& stage(int k) const override { return stages_.at(static_cast<std::size_t>(k)); }
   Range parameters() const override { return params_; }
@@ -38,11 +41,11 @@ class StagedView final : public StageStructure {
     std::vector<int> col;   // the v_k column of each local variable
   };
 
-  explicit StagedView(StagedProblem& p) : p_(p) {}
+  explicit StagedView(StagedProblem& p) : p_(&p) {}
   void check_sizes(const std::vector<StageBlocks>& blocks) const;
   void check_explicit() const;
 
-  StagedProblem& p_;
+  StagedProblem* p_;
   std::vector<StageInfo> stages_;
   std::vector<Placed> placed_;
   Range params_;

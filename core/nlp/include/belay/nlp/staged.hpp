@@ -42,6 +42,9 @@ class StagedProblem : public Problem {
  public:
   explicit StagedProblem(int n_var);
   ~StagedProblem() override;
+  // Movable (the stage view follows), not copyable, not assignable.
+  StagedProblem(StagedProblem&& other) noexcept;
+  StagedProblem& operator=(StagedProblem&&) = delete;
 
   // ---- variables ----
   void set_bounds(int index, double lower, double upper);
