@@ -1,7 +1,8 @@
-# Climbing by shortening the rope (spec §4.4; the paper shows it in its video only, so there is
-# one weight preset, the authors' code's). Starts with alpha = 0.1 and q_r = 2.0, rope goal 0.3.
+# Climbing by shortening the rope (docs/rope_biped.md §8.4; the paper shows it in its video only,
+# so there is one weight preset, the authors' code's). Starts with alpha = 0.1 and q_r = 2.0, rope
+# goal 0.3.
 #
-# 95 state nodes (94 intervals): 5579 variables and 6384 constraints (spec §5.2).
+# 95 state nodes (94 intervals): 5579 variables and 6384 constraints (docs/rope_biped.md §9).
 base: rope_biped.yaml
 horizon: {intervals: 94, time: per_interval, dt_bounds: [0.01, 0.08], dt_guess: 0.01}
 schedule:                       # 0-4 D; 4 x (R, D, L, D) of 5 nodes; 85-94 D
