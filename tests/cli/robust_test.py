@@ -174,6 +174,14 @@ def case_hostile(a):
     expect(p.returncode == 2, f"belay model: exit 2 (got {p.returncode})")
     expect(deep_urdf in p.stderr and "nested deeper than 64 levels" in p.stderr,
            "belay model names the file and the depth limit")
+    # belay view --urdf reads its URDF itself: the same limit (where belay has its viewer).
+    if run([a.belay, "view", "--help"]).returncode == 0:
+        result = os.path.join(a.source, "tests/view/data/cart_pole.json")
+        p = run([a.belay, "view", result, "--urdf", deep_urdf, "-o",
+                 os.path.join(a.work, "v.html")])
+        expect(p.returncode == 2, f"belay view --urdf: exit 2 (got {p.returncode})")
+        expect(deep_urdf in p.stderr and "nested deeper than 64 levels" in p.stderr,
+               "belay view names the file and the depth limit")
     deep_yaml = os.path.join(a.work, "deep.yaml")
     with open(deep_yaml, "w") as f:
         f.write("model: " + "[" * 100000 + "]" * 100000 + "\n")

@@ -14,7 +14,7 @@ pkg_check_modules(BELAY_VIEW_URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
 add_library(belay_view_scene STATIC scene.cpp)
 target_include_directories(belay_view_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # The robot comes from the result's "visual" block (ocp/visual.hpp), so no model library is linked.
-target_link_libraries(belay_view_scene PUBLIC belay::rbd belay::ocp nlohmann_json::nlohmann_json
+target_link_libraries(belay_view_scene PUBLIC belay::rbd belay::ocp belay::run nlohmann_json::nlohmann_json
                       PRIVATE PkgConfig::BELAY_VIEW_URDFDOM fmt::fmt belay_warnings)
 
 set(view_assets ${CMAKE_CURRENT_BINARY_DIR}/assets)  # belay_view.js, viewer.html

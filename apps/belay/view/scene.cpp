@@ -1,5 +1,8 @@
 #include "scene.hpp"
 
+#include "belay/rbd/urdf.hpp"
+#include "belay/run/result_file.hpp"
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -217,20 +220,9 @@ std::string stem_of(const json& result) {
 
 }  // namespace
 
+// The one reader of result files (its limits, and every JSON error reported as "not JSON").
 json load_result(const std::string& path) {
-  const std::string text = read_file(path, "the result file");
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw std::invalid_argument(path + ": not JSON (" + e.what() + ")");
-  }
-  const auto f = j.is_object() ? j.find("format") : j.end();
-  if (!j.is_object() || f == j.end() || !f->is_string() ||
-      f->get<std::string>().rfind("belay-result/", 0) != 0)
-    throw std::invalid_argument(path +
-                                ": not a belay result (no \"format\": \"belay-result/...\")");
-  return j;
+  return run::read_result(path);
 }
 
 const char* to_string(Visual::Shape shape) {
@@ -388,6 +380,14 @@ std::optional<Robot> find_robot(const json& result, const std::string& /*result_
 
   if (!urdf_override.empty()) {
     const std::string xml = read_file(urdf_override, "the URDF file");
+    // existing() parses the text before make_robot() would check it: the URDF limits first.
+    if (xml.size() > rbd::max_urdf_bytes)
+      throw std::invalid_argument(fmt::format("{}: larger than {} bytes (the limit for a URDF)",
+                                              urdf_override, rbd::max_urdf_bytes));
+    if (rbd::xml_nesting_depth(xml) > rbd::max_urdf_depth)
+      throw std::invalid_argument(
+          fmt::format("{}: elements nested deeper than {} levels (the limit for a URDF)",
+                      urdf_override, rbd::max_urdf_depth));
     NamedFrames contacts, points;
     if (described) {
       contacts = existing(xml, urdf_override, to_pairs(described->contacts));
