@@ -56,7 +56,10 @@ def solve_and_signal(a, sig, out):
     # Line-buffered stdout (Ipopt prints with C stdio), so that the rows arrive as printed.
     cmd = ["stdbuf", "-oL", a.belay, "solve", os.path.join(a.source, LONG), "-o", out]
     print("$ " + " ".join(cmd), flush=True)
-    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    # stdbuf preloads its library, which ASan (the sanitizer build) refuses unless told not to check.
+    env = dict(os.environ)
+    env["ASAN_OPTIONS"] = env.get("ASAN_OPTIONS", "") + ":verify_asan_link_order=0"
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
     lines, rows, sent = [], 0, None
     deadline = time.time() + 240
     for line in p.stdout:
