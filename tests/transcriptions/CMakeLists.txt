@@ -17,60 +17,47 @@ if(TARGET belay::ipopt)
     LIBS belay::integrators belay::multiple_shooting belay::ipopt)
 endif()
 
+# plugin_config_test(TARGET PLUGINS ...): a test that loads plugins from the build tree (and
+# configs from the source tree); with the Ipopt plugin, when it is built, and BELAY_TEST_HAVE_IPOPT.
+function(plugin_config_test target)
+  cmake_parse_arguments(ARG "" "" "PLUGINS" ${ARGN})
+  if(NOT TARGET ${target})
+    return()
+  endif()
+  add_dependencies(${target} ${ARG_PLUGINS})
+  target_compile_definitions(${target} PRIVATE
+    BELAY_TEST_PLUGIN_DIR="${BELAY_PLUGIN_BUILD_DIR}" BELAY_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  if(TARGET belay_plugin_ipopt)
+    add_dependencies(${target} belay_plugin_ipopt)
+    target_compile_definitions(${target} PRIVATE BELAY_TEST_HAVE_IPOPT)
+  endif()
+endfunction()
+
 # Direct collocation (Hermite-Simpson, Radau), its plugin, and B1/B3 from their configs with Ipopt.
 belay_add_test(test_collocation SOURCES test_collocation.cpp
   LIBS belay::direct_collocation belay::run belay::plugin)
-if(TARGET test_collocation)
-  add_dependencies(test_collocation belay_plugin_direct_collocation belay_plugin_multiple_shooting
-                   belay_plugin_integrators belay_plugin_classic_models belay_plugin_generic_terms)
-  target_compile_definitions(test_collocation PRIVATE
-    BELAY_TEST_PLUGIN_DIR="${BELAY_PLUGIN_BUILD_DIR}" BELAY_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  if(TARGET belay_plugin_ipopt)
-    add_dependencies(test_collocation belay_plugin_ipopt)
-    target_compile_definitions(test_collocation PRIVATE BELAY_TEST_HAVE_IPOPT)
-  endif()
-endif()
+plugin_config_test(test_collocation PLUGINS belay_plugin_direct_collocation belay_plugin_multiple_shooting
+  belay_plugin_integrators belay_plugin_classic_models belay_plugin_generic_terms)
 
 # CVODES (integrators/cvodes): numeric Functions, Function blocks, the step against RK4 and finite
 # differences, multiple shooting with it, its plugin, and B2 / B4 from their configs with Ipopt.
 belay_add_test(test_cvodes SOURCES test_cvodes.cpp
   LIBS belay::cvodes belay::integrators belay::multiple_shooting belay::classic_models belay::run
        belay::plugin)
-if(TARGET test_cvodes)
-  add_dependencies(test_cvodes belay_plugin_cvodes belay_plugin_multiple_shooting
-                   belay_plugin_integrators belay_plugin_classic_models belay_plugin_generic_terms)
-  target_compile_definitions(test_cvodes PRIVATE
-    BELAY_TEST_PLUGIN_DIR="${BELAY_PLUGIN_BUILD_DIR}" BELAY_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  if(TARGET belay_plugin_ipopt)
-    add_dependencies(test_cvodes belay_plugin_ipopt)
-    target_compile_definitions(test_cvodes PRIVATE BELAY_TEST_HAVE_IPOPT)
-  endif()
-endif()
+plugin_config_test(test_cvodes PLUGINS belay_plugin_cvodes belay_plugin_multiple_shooting
+  belay_plugin_integrators belay_plugin_classic_models belay_plugin_generic_terms)
 
 # Trapezoidal collocation (the third transcription on the kit), a model's own discrete step under
 # every transcription, and B1/B3 with Ipopt.
 belay_add_test(test_trapezoidal SOURCES test_trapezoidal.cpp
   LIBS belay::trapezoidal belay::direct_collocation belay::multiple_shooting belay::integrators
        belay::run belay::plugin)
-if(TARGET test_trapezoidal)
-  add_dependencies(test_trapezoidal belay_plugin_trapezoidal belay_plugin_multiple_shooting
-                   belay_plugin_integrators belay_plugin_classic_models belay_plugin_generic_terms)
-  target_compile_definitions(test_trapezoidal PRIVATE
-    BELAY_TEST_PLUGIN_DIR="${BELAY_PLUGIN_BUILD_DIR}" BELAY_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  if(TARGET belay_plugin_ipopt)
-    add_dependencies(test_trapezoidal belay_plugin_ipopt)
-    target_compile_definitions(test_trapezoidal PRIVATE BELAY_TEST_HAVE_IPOPT)
-  endif()
-endif()
+plugin_config_test(test_trapezoidal PLUGINS belay_plugin_trapezoidal belay_plugin_multiple_shooting
+  belay_plugin_integrators belay_plugin_classic_models belay_plugin_generic_terms)
 
 # The stage structure of B1-B4 and the rappelling jump from their configs, under every
 # transcription (against the flat NLP), and the refusal of a Lie-group model under collocation.
 belay_add_test(test_stage_configs SOURCES test_stage_configs.cpp LIBS belay::run belay::plugin)
-if(TARGET test_stage_configs)
-  add_dependencies(test_stage_configs belay_plugin_multiple_shooting belay_plugin_direct_collocation
-                   belay_plugin_trapezoidal belay_plugin_integrators belay_plugin_cvodes
-                   belay_plugin_ipopt belay_plugin_classic_models belay_plugin_generic_terms
-                   belay_plugin_rope_biped)
-  target_compile_definitions(test_stage_configs PRIVATE
-    BELAY_TEST_PLUGIN_DIR="${BELAY_PLUGIN_BUILD_DIR}" BELAY_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-endif()
+plugin_config_test(test_stage_configs PLUGINS belay_plugin_multiple_shooting
+  belay_plugin_direct_collocation belay_plugin_trapezoidal belay_plugin_integrators
+  belay_plugin_cvodes belay_plugin_classic_models belay_plugin_generic_terms belay_plugin_rope_biped)
