@@ -52,11 +52,12 @@ double max_diff(const std::vector<double>& a, const std::vector<double>& b) {
 }
 
 // Returns the riccati solver's result, for further checks.
-nlp::Result compare_with_ipopt(const std::string& file, const std::vector<std::string>& sets = {}) {
+nlp::Result compare_with_ipopt(const std::string& file, const std::vector<std::string>& sets = {},
+                               const nlp::OptionMap& riccati_options = {}) {
   INFO(file);
   Loaded l = load(file, sets);
   const nlp::Result ip = solve_ipopt(l.nlp());
-  const nlp::Result rc = solve_riccati(l.nlp());
+  const nlp::Result rc = solve_riccati(l.nlp(), riccati_options);
   INFO("ipopt: " << ip.stats.status << " " << ip.stats.iterations
                  << " it, f = " << ip.stats.objective << "; riccati: " << rc.stats.status << " "
                  << rc.stats.iterations << " it, f = " << rc.stats.objective);
@@ -84,6 +85,9 @@ TEST_CASE("riccati solver: options are checked like a backend's", "[riccati][opt
                     Catch::Contains("expects an integer"));
   CHECK_THROWS_WITH(s.set_option("kkt_solver", std::string("mumps")),
                     Catch::Contains("'riccati', 'dense'"));
+  CHECK_THROWS_WITH(s.set_option("equality_rows", std::string("soft")),
+                    Catch::Contains("'hard', 'augmented'"));
+  CHECK_THROWS_AS(s.set_option("augmented_delta", -1.0), nlp::OptionError);
   CHECK_THROWS_AS(s.set_option("mu_linear_decrease_factor", 2.0), nlp::OptionError);
   s.set_option("max_iter", 10.0);  // an integral real for an integer
   CHECK(std::get<long>(s.options().at("max_iter")) == 10);
@@ -134,6 +138,41 @@ TEST_CASE("riccati solver: B2 Van der Pol and B3 brachistochrone", "[riccati][B2
 TEST_CASE("riccati solver: B4 hanging chain", "[riccati][B4]") {
   compare_with_ipopt("benchmarks/problems/hanging_chain_n1.yaml");
   compare_with_ipopt("benchmarks/problems/hanging_chain_n4.yaml");
+}
+
+TEST_CASE("riccati solver: equality rows as an augmented penalty take Ipopt's iterates",
+          "[riccati][augmented]") {
+  // equality_rows: augmented condenses the stage rows with the weight 1/delta and iterates their
+  // multipliers (conjugate gradients on the method of multipliers) to the exact Newton step.
+  const nlp::OptionMap aug{{"equality_rows", std::string("augmented")}};
+  compare_with_ipopt("benchmarks/problems/cart_pole_n25.yaml", {}, aug);
+  compare_with_ipopt("benchmarks/problems/van_der_pol.yaml", {}, aug);
+  compare_with_ipopt("benchmarks/problems/brachistochrone.yaml", {}, aug);
+  compare_with_ipopt("benchmarks/problems/hanging_chain_n4.yaml", {}, aug);
+}
+
+TEST_CASE("riccati solver: augmented rows solve the climb's first Newton system accurately",
+          "[riccati][augmented][rappelling]") {
+  // The climb's first Newton system has rows whose control parts are small against their state
+  // parts; the recursion's rank decisions leave it a relative residual of 0.27 (docs/riccati.md),
+  // and its first iterate is 1.3e-2 away from Ipopt's (measured). The augmented rows need no rank
+  // decision: 5e-4 away, the rest being the two solvers' rounding at a step of 4.65e-2.
+  auto first_iterate = [](nlp::Solver& s) {
+    Loaded l = load("examples/rappelling/climb_improved.yaml");
+    return s.solve(l.nlp()).solution.x;
+  };
+  const nlp::OptionMap one{{"max_iter", 1L}, {"print_level", 0L}};
+  ipopt::IpoptSolver ipopt(one);
+  riccati::InteriorPoint hard(one);
+  nlp::OptionMap o = one;
+  o["equality_rows"] = std::string("augmented");
+  riccati::InteriorPoint aug(o);
+  const std::vector<double> xi = first_iterate(ipopt), xh = first_iterate(hard),
+                            xa = first_iterate(aug);
+  const double d_hard = max_diff(xh, xi), d_aug = max_diff(xa, xi);
+  INFO("first iterate's distance to Ipopt's: hard " << d_hard << ", augmented " << d_aug);
+  CHECK(d_aug <= 2e-3);
+  CHECK(d_aug <= 0.2 * d_hard);
 }
 
 TEST_CASE("riccati solver: the dense KKT solver takes the same iterates", "[riccati][dense]") {

@@ -309,10 +309,14 @@ void Method::solve_direction(const VectorXd& rhs_c, VectorXd& dx, VectorXd& ds, 
     const int i = slack_row_[z(j)];
     row_shift_[i] = sigma_s_[j] * rhs_c[i] + gphis[j];
   }
-  if (soft_)
-    for (int i = 0; i < m_; ++i)
-      if (kind_[z(i)] == RowKind::equality) row_shift_[i] = y_[i] + rhs_c[i] / delta_c_;
-  map_->assemble_vectors(blocks_, cs(qp_grad_), cs(row_shift_), cs(dg_), cs(rhs_c), shape_, *qp_);
+  ybar_ = y_;
+  auto assemble = [&]() {
+    if (soft_)
+      for (int i = 0; i < m_; ++i)
+        if (kind_[z(i)] == RowKind::equality) row_shift_[i] = ybar_[i] + rhs_c[i] / delta_c_;
+    map_->assemble_vectors(blocks_, cs(qp_grad_), cs(row_shift_), cs(dg_), cs(rhs_c), shape_, *qp_);
+  };
+  assemble();
   // A residual left after refinement means the recursion pushed back rows whose small control
   // part mattered (rank_tol too coarse for this problem's scales): factor again with a finer
   // tolerance, kept for the rest of the solve, as long as that gives the right inertia.
@@ -326,7 +330,7 @@ void Method::solve_direction(const VectorXd& rhs_c, VectorXd& dx, VectorXd& ds, 
   // nearly every solve leaves a residual above 1e-10 that no rank decision removes, and each
   // futile trial cost two more factorizations.
   auto* ric = dynamic_cast<stageqp::RiccatiSolver*>(kkt_);
-  while (ric && res > 1e-10 && ric->options().rank_tol > 1e-14 && rank_futile_ < 3) {
+  while (ric && !soft_ && res > 1e-10 && ric->options().rank_tol > 1e-14 && rank_futile_ < 3) {
     stageqp::RiccatiOptions ro = ric->options();
     const double coarse = ro.rank_tol;
     ro.rank_tol = std::max(1e-14, coarse * 1e-2);
@@ -358,6 +362,7 @@ void Method::solve_direction(const VectorXd& rhs_c, VectorXd& dx, VectorXd& ds, 
     rank_futile_ = 0;
     res = finer;
   }
+  if (augmented_) res = std::max(res, augmented_multipliers(rhs_c));
   // The accuracy of the Newton steps, for the summary: steps determined only to 1e-6 make a
   // non-convex solve's path depend on rounding (docs/riccati.md, the rappelling scenarios).
   ++n_solves_;
@@ -379,7 +384,77 @@ void Method::solve_direction(const VectorXd& rhs_c, VectorXd& dx, VectorXd& ds, 
   if (soft_)
     for (int i = 0; i < m_; ++i)
       if (kind_[z(i)] == RowKind::equality)
-        yplus[i] = y_[i] + (dg_[i] * jdx[i] + rhs_c[i]) / delta_c_;
+        yplus[i] = ybar_[i] + (dg_[i] * jdx[i] + rhs_c[i]) / delta_c_;
+}
+
+// Augmented rows: the penalized system's solution misses each equality row by delta times its
+// multiplier's change. Moves ybar_ and *sol_ to the exact Newton step's; returns the rows' miss
+// left (relative to the right-hand side).
+double Method::augmented_multipliers(const VectorXd& rhs_c) {
+  // The rows' miss is affine in ybar, r(ybar) = J dx(ybar) + c, and the method of multipliers
+  // (ybar += r / delta) is Richardson's iteration on A ybar = b with A = J K_delta^-1 J' / delta
+  // symmetric positive definite (K_delta, the penalized Hessian on the dynamics' null space, is
+  // what the recursion found positive definite). Its eigenvalues s / (s + delta) cluster at 1
+  // except for nearly dependent rows: conjugate gradients, one homogeneous solve per step.
+  const double scale = 1 + rhs_c.lpNorm<Eigen::Infinity>();
+  VectorXd jdx(m_);
+  auto miss_of = [&](bool with_c, VectorXd& r) {
+    VectorXd d(n_), yp = y_;
+    fixed_mult_.assign(z(n_), 0.0);
+    map_->extract(*sol_, cs(dg_), shape_, ms(d), ms(yp), fixed_mult_);
+    map_->jacobian_times(blocks_, cs(d), ms(jdx));
+    r = VectorXd::Zero(m_);
+    for (int i = 0; i < m_; ++i)
+      if (kind_[z(i)] == RowKind::equality) r[i] = dg_[i] * jdx[i] + (with_c ? rhs_c[i] : 0.0);
+    return r.lpNorm<Eigen::Infinity>() / scale;
+  };
+  auto axpy = [](stageqp::QpSolution& acc, double a, const stageqp::QpSolution& v) {
+    for (std::size_t k = 0; k < acc.x.size(); ++k) acc.x[k] += a * v.x[k];
+    for (std::size_t k = 0; k < acc.u.size(); ++k) acc.u[k] += a * v.u[k];
+    for (std::size_t k = 0; k < acc.lambda.size(); ++k) acc.lambda[k] += a * v.lambda[k];
+    for (std::size_t k = 0; k < acc.nu.size(); ++k) acc.nu[k] += a * v.nu[k];
+    acc.p += a * v.p;
+  };
+  VectorXd r, rp;
+  double miss = miss_of(true, r);
+  VectorXd rho = r / delta_c_, pdir = rho, ap;
+  double rr = rho.squaredNorm();
+  stageqp::QpSolution acc = *sol_;
+  const VectorXd zero_n = VectorXd::Zero(n_), zero_m = VectorXd::Zero(m_);
+  VectorXd shift(m_);
+  int passes = 0;
+  for (; passes < 60 && miss > 1e-12; ++passes) {  // B1-B4 need 1, the climb 10-12
+    shift = pdir;
+    map_->assemble_vectors(blocks_, cs(zero_n), cs(shift), cs(dg_), cs(zero_m), shape_, *qp_);
+    kkt_->solve(*qp_, *sol_);
+    miss_of(false, rp);
+    ap = -rp / delta_c_;
+    const double pap = pdir.dot(ap);
+    if (!(pap > 0)) break;
+    const double alpha = rr / pap;
+    ybar_ += alpha * pdir;
+    axpy(acc, alpha, *sol_);
+    rho -= alpha * ap;
+    miss = delta_c_ * rho.lpNorm<Eigen::Infinity>() / scale;
+    const double rr_new = rho.squaredNorm();
+    pdir = rho + (rr_new / rr) * pdir;
+    rr = rr_new;
+  }
+  *sol_ = acc;
+  const double cg_miss = miss;
+  miss = miss_of(true, r);
+  if (o_.print_level >= 9) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf,
+                  "  augmented rows: %d CG steps, rows missed by %.2e (recurrence %.2e)\n", passes,
+                  miss, cg_miss);
+    say(buf);
+  }
+  // The system's vectors for the step as computed (second-order corrections reuse them).
+  for (int i = 0; i < m_; ++i)
+    if (kind_[z(i)] == RowKind::equality) row_shift_[i] = ybar_[i] + rhs_c[i] / delta_c_;
+  map_->assemble_vectors(blocks_, cs(qp_grad_), cs(row_shift_), cs(dg_), cs(rhs_c), shape_, *qp_);
+  return miss;
 }
 
 // One solve of the factored stage QP with iterative refinement (as Ipopt refines MUMPS's
@@ -474,8 +549,34 @@ void Method::select_qp(Shape shape) {
   sol_ = &sy.sol;
 }
 
-// Ipopt's inertia correction (Wächter & Biegler 2006, Algorithm IC).
+// The Newton system's factorization: the inertia decided on the hard rows (Ipopt's correction);
+// with equality_rows: augmented, the same delta_w's system then also factored with the rows as a
+// penalty, for solves without rank decisions. The penalized system's own inertia test is not
+// used: on nearly dependent rows (singular values near sqrt(delta)) it finds negative curvature
+// that the hard rows exclude, and would add delta_w where Ipopt adds none.
 bool Method::factor_with_correction() {
+  augmented_ = false;
+  if (!factor_inertia_corrected()) return false;
+  if (!o_.augmented_rows || soft_) return true;
+  const double dw = delta_w_;
+  select_qp(Shape::soft);
+  delta_c_ = o_.augmented_delta;
+  build_condensed(true);
+  map_->assemble_matrices(blocks_, {cs(diag_), cs(row_weight_), cs(dg_)}, shape_, *qp_);
+  if (kkt_->factor(*qp_).inertia == stageqp::Inertia::correct) {
+    augmented_ = true;
+    ++n_augmented_;
+    return true;
+  }
+  select_qp(Shape::hard);  // its factorization is still there
+  delta_c_ = 0;
+  delta_w_ = dw;
+  build_condensed(true);
+  return true;
+}
+
+// Ipopt's inertia correction (Wächter & Biegler 2006, Algorithm IC).
+bool Method::factor_inertia_corrected() {
   auto use = [&](bool soft) { select_qp(soft ? Shape::soft : Shape::hard); };
   auto factor = [&]() {
     build_condensed(true);
@@ -974,6 +1075,14 @@ nlp::Result Method::finish(const std::string& status, bool success, bool accepta
                     "KKT solves with a relative residual above 1e-8 after refinement: %d of %d "
                     "(worst %.1e)\n",
                     n_inaccurate_solves_, n_solves_, worst_residual_);
+      notes += line;
+    }
+    if (o_.augmented_rows) {
+      char line[160];
+      std::snprintf(line, sizeof line,
+                    "Newton systems with the equality rows augmented: %d (the others: hard rows, "
+                    "where the penalized system was not positive definite)\n",
+                    n_augmented_);
       notes += line;
     }
     char buf[1024];

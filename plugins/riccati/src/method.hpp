@@ -76,6 +76,7 @@ class Method {
   // ---- step ----
   bool direction();
   bool factor_with_correction();
+  bool factor_inertia_corrected();
   void build_condensed(bool with_hessian_terms);
   void solve_direction(const VectorXd& rhs_c, VectorXd& dx, VectorXd& ds, VectorXd& yplus);
   void dual_steps(const VectorXd& dx, const VectorXd& ds, VectorXd& dzl, VectorXd& dzu,
@@ -99,7 +100,8 @@ class Method {
                                const VectorXd& zu0, const VectorXd& vl0, const VectorXd& vu0,
                                double mu0);
   void select_qp(Shape shape);
-  double solve_refined();  // the relative KKT residual left
+  double solve_refined();                               // the relative KKT residual left
+  double augmented_multipliers(const VectorXd& rhs_c);  // equality_rows: augmented
   void accept_step(double alpha_pr, double alpha_du, const VectorXd& dx, const VectorXd& ds,
                    const VectorXd& yplus, const VectorXd& dzl, const VectorXd& dzu,
                    const VectorXd& dvl, const VectorXd& dvu);
@@ -161,9 +163,11 @@ class Method {
   double mu_ = 0.1, tau_ = 0.99;
   // Condensed terms of the current Newton system.
   VectorXd diag_, row_weight_, qp_grad_, row_shift_, sigma_s_;
+  VectorXd ybar_;  // the condensed equality rows' multiplier estimate (soft shapes)
   double delta_w_ = 0, delta_c_ = 0, delta_w_last_ = 0;
   Shape shape_ = Shape::hard;
-  bool soft_ = false;  // shape_ != hard: the equality rows are condensed
+  bool soft_ = false;       // shape_ != hard: the equality rows are condensed
+  bool augmented_ = false;  // soft_ for equality_rows: augmented (solved to the hard rows)
   stageqp::StageQp* qp_ = nullptr;
   stageqp::KktSolver* kkt_ = nullptr;
   stageqp::QpSolution* sol_ = nullptr;
@@ -191,6 +195,7 @@ class Method {
   std::vector<double> fixed_mult_;
   std::string regularization_notes_;
   int n_delta_c_ = 0;
+  int n_augmented_ = 0;                         // Newton systems solved with the rows as a penalty
   int n_rank_refinements_ = 0;                  // rank_tol lowered after a residual
   int rank_futile_ = 0;                         // finer rank_tol trials in a row that did not help
   int n_solves_ = 0, n_inaccurate_solves_ = 0;  // Newton solves; those left above 1e-8

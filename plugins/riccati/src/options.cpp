@@ -134,6 +134,12 @@ const nlp::OptionTable& option_table() {
                              "border: the last stage's rows get their multipliers from a Schur "
                              "complement beside the recursion; push: pushed back through the "
                              "dynamics like other state rows"),
+          OptionInfo::choice("equality_rows", {"hard", "augmented"},
+                             "hard: the stage recursion eliminates them (rank decisions in u); "
+                             "augmented: condensed as penalties 1/augmented_delta and their "
+                             "multipliers iterated to the exact Newton step"),
+          OptionInfo::real("augmented_delta", 1e-10, 1e-14, 1,
+                           "The penalty's delta for equality_rows: augmented (scaled rows)"),
           OptionInfo::integer(
               "print_level", 5, 0, 12,
               "0: silent; 5: one log line per iteration; 8: also every factorization; 9: also "
@@ -223,6 +229,8 @@ Settings read_settings(const nlp::OptionMap& o) {
   s.kkt_solver = text(o, "kkt_solver");
   s.rank_tol = real(o, "rank_tol");
   s.border_terminal_rows = text(o, "terminal_rows") == "border";
+  s.augmented_rows = text(o, "equality_rows") == "augmented";
+  s.augmented_delta = real(o, "augmented_delta");
   s.print_level = integer(o, "print_level");
   return s;
 }

@@ -43,6 +43,8 @@ struct Settings {
   std::string kkt_solver;
   double rank_tol;
   bool border_terminal_rows;
+  bool augmented_rows;  // equality_rows: augmented
+  double augmented_delta;
   int print_level;
 };
 
