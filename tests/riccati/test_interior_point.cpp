@@ -86,7 +86,7 @@ TEST_CASE("riccati solver: options are checked like a backend's", "[riccati][opt
   CHECK_THROWS_WITH(s.set_option("kkt_solver", std::string("mumps")),
                     Catch::Contains("'riccati', 'dense'"));
   CHECK_THROWS_WITH(s.set_option("equality_rows", std::string("soft")),
-                    Catch::Contains("'hard', 'augmented'"));
+                    Catch::Contains("'hard', 'augmented', 'auto'"));
   CHECK_THROWS_AS(s.set_option("augmented_delta", -1.0), nlp::OptionError);
   CHECK_THROWS_AS(s.set_option("mu_linear_decrease_factor", 2.0), nlp::OptionError);
   s.set_option("max_iter", 10.0);  // an integral real for an integer
@@ -143,8 +143,11 @@ TEST_CASE("riccati solver: B4 hanging chain", "[riccati][B4]") {
 TEST_CASE("riccati solver: equality rows as an augmented penalty take Ipopt's iterates",
           "[riccati][augmented]") {
   // equality_rows: augmented condenses the stage rows with the weight 1/delta and iterates their
-  // multipliers (conjugate gradients on the method of multipliers) to the exact Newton step.
-  const nlp::OptionMap aug{{"equality_rows", std::string("augmented")}};
+  // multipliers (conjugate gradients on the method of multipliers) to the exact Newton step;
+  // auto does so only after a hard solve left a residual above 1e-8.
+  const std::string mode = GENERATE(std::string("augmented"), std::string("auto"));
+  INFO("equality_rows: " << mode);
+  const nlp::OptionMap aug{{"equality_rows", mode}};
   compare_with_ipopt("benchmarks/problems/cart_pole_n25.yaml", {}, aug);
   compare_with_ipopt("benchmarks/problems/van_der_pol.yaml", {}, aug);
   compare_with_ipopt("benchmarks/problems/brachistochrone.yaml", {}, aug);
@@ -165,7 +168,8 @@ TEST_CASE("riccati solver: augmented rows solve the climb's first Newton system 
   ipopt::IpoptSolver ipopt(one);
   riccati::InteriorPoint hard(one);
   nlp::OptionMap o = one;
-  o["equality_rows"] = std::string("augmented");
+  o["equality_rows"] = GENERATE(std::string("augmented"), std::string("auto"));
+  INFO("equality_rows: " << std::get<std::string>(o["equality_rows"]));
   riccati::InteriorPoint aug(o);
   const std::vector<double> xi = first_iterate(ipopt), xh = first_iterate(hard),
                             xa = first_iterate(aug);
@@ -173,6 +177,27 @@ TEST_CASE("riccati solver: augmented rows solve the climb's first Newton system 
   INFO("first iterate's distance to Ipopt's: hard " << d_hard << ", augmented " << d_aug);
   CHECK(d_aug <= 2e-3);
   CHECK(d_aug <= 0.2 * d_hard);
+}
+
+TEST_CASE("riccati solver: a tolerance it cannot reach ends at an acceptable point, as Ipopt's",
+          "[riccati][acceptable]") {
+  // At tol 1e-15 the chain's last steps are round-off and the line search fails. Ipopt does not
+  // start a restoration phase at an acceptable point, nor at an almost feasible one; neither does
+  // this solver (without those rules it spent its 500 iterations in restoration and left the
+  // optimum: 5.756765 against 5.755881).
+  Loaded l = load("benchmarks/problems/hanging_chain_n4.yaml");
+  const nlp::OptionMap o{{"tol", 1e-15}, {"max_iter", 500L}, {"print_level", 0L}};
+  ipopt::IpoptSolver ipopt(o);
+  const nlp::Result ip = ipopt.solve(l.nlp());
+  riccati::InteriorPoint ric(o);
+  const nlp::Result rc = ric.solve(l.nlp());
+  INFO("ipopt: " << ip.stats.status << " " << ip.stats.iterations
+                 << " it; riccati: " << rc.stats.status << " " << rc.stats.iterations << " it");
+  REQUIRE(ip.stats.status == "Solved_To_Acceptable_Level");
+  CHECK(rc.stats.status == "Solved_To_Acceptable_Level");
+  CHECK(rc.stats.acceptable);
+  CHECK(rc.stats.iterations <= 1.2 * ip.stats.iterations);
+  CHECK(std::abs(rc.stats.objective - ip.stats.objective) <= 1e-8 * ip.stats.objective);
 }
 
 TEST_CASE("riccati solver: the dense KKT solver takes the same iterates", "[riccati][dense]") {

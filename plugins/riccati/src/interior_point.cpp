@@ -365,6 +365,7 @@ void Method::solve_direction(const VectorXd& rhs_c, VectorXd& dx, VectorXd& ds, 
   if (augmented_) res = std::max(res, augmented_multipliers(rhs_c));
   // The accuracy of the Newton steps, for the summary: steps determined only to 1e-6 make a
   // non-convex solve's path depend on rounding (docs/riccati.md, the rappelling scenarios).
+  last_residual_ = res;
   ++n_solves_;
   if (!(res <= 1e-8)) ++n_inaccurate_solves_;
   if (!(res <= worst_residual_)) worst_residual_ = res;
@@ -551,14 +552,19 @@ void Method::select_qp(Shape shape) {
 
 // The Newton system's factorization: the inertia decided on the hard rows (Ipopt's correction);
 // with equality_rows: augmented, the same delta_w's system then also factored with the rows as a
-// penalty, for solves without rank decisions. The penalized system's own inertia test is not
-// used: on nearly dependent rows (singular values near sqrt(delta)) it finds negative curvature
-// that the hard rows exclude, and would add delta_w where Ipopt adds none.
+// penalty (factor_augmented), for solves without rank decisions.
 bool Method::factor_with_correction() {
   augmented_ = false;
   if (!factor_inertia_corrected()) return false;
-  if (!o_.augmented_rows || soft_) return true;
-  const double dw = delta_w_;
+  if (o_.equality_rows == Settings::Rows::augmented && !soft_) factor_augmented();
+  return true;
+}
+
+// The penalized system's own inertia test is not used: on nearly dependent rows (singular values
+// near sqrt(delta)) it finds negative curvature that the hard rows exclude, and would add
+// delta_w where Ipopt adds none. If it is not positive definite, the hard system stays selected
+// (its factorization is kept in its own System).
+bool Method::factor_augmented() {
   select_qp(Shape::soft);
   delta_c_ = o_.augmented_delta;
   build_condensed(true);
@@ -568,11 +574,16 @@ bool Method::factor_with_correction() {
     ++n_augmented_;
     return true;
   }
-  select_qp(Shape::hard);  // its factorization is still there
+  use_hard_rows();
+  return false;
+}
+
+// Back to the hard system factored by factor_inertia_corrected (same delta_w).
+void Method::use_hard_rows() {
+  select_qp(Shape::hard);
+  augmented_ = false;
   delta_c_ = 0;
-  delta_w_ = dw;
   build_condensed(true);
-  return true;
 }
 
 // Ipopt's inertia correction (Wächter & Biegler 2006, Algorithm IC).
@@ -627,7 +638,26 @@ bool Method::factor_inertia_corrected() {
 
 bool Method::direction() {
   if (!factor_with_correction()) return false;
+  const int solves = n_solves_, inaccurate = n_inaccurate_solves_;
+  const double worst = worst_residual_;
   solve_direction(c_, dx_, ds_, yplus_);
+  // equality_rows: auto — the penalized system only for a hard solve left inaccurate, and its
+  // step instead (the hard one is not counted).
+  if (o_.equality_rows == Settings::Rows::automatic && !soft_ && last_residual_ > 1e-8 &&
+      factor_augmented()) {
+    const double hard_residual = last_residual_;
+    n_solves_ = solves;
+    n_inaccurate_solves_ = inaccurate;
+    worst_residual_ = worst;
+    solve_direction(c_, dx_, ds_, yplus_);
+    if (!(last_residual_ < hard_residual)) {  // back to the hard step
+      use_hard_rows();
+      n_solves_ = solves;
+      n_inaccurate_solves_ = inaccurate;
+      worst_residual_ = worst;
+      solve_direction(c_, dx_, ds_, yplus_);
+    }
+  }
   dual_steps(dx_, ds_, dzl_, dzu_, dvl_, dvu_);
   return dx_.allFinite() && ds_.allFinite() && yplus_.allFinite();
 }
@@ -861,6 +891,7 @@ bool Method::line_search() {
     }
     // Back to where the watchdog started, and a regular backtracking search from there.
     in_watchdog_ = false;
+    current_acceptable_ = false;  // (not tested at that point in this iteration)
     shortened_ = 0;
     x_ = wd_.x;
     s_slk_ = wd_.s;
@@ -1077,7 +1108,7 @@ nlp::Result Method::finish(const std::string& status, bool success, bool accepta
                     n_inaccurate_solves_, n_solves_, worst_residual_);
       notes += line;
     }
-    if (o_.augmented_rows) {
+    if (o_.equality_rows != Settings::Rows::hard) {
       char line[160];
       std::snprintf(line, sizeof line,
                     "Newton systems with the equality rows augmented: %d (the others: hard rows, "
@@ -1171,13 +1202,19 @@ nlp::Result Method::run(const nlp::Point* warm) {
     if (e0 <= o_.tol && e.dual_u <= o_.dual_inf_tol && e.viol_u <= o_.constr_viol_tol &&
         e.compl_u <= o_.compl_inf_tol)
       return finish("Solve_Succeeded", true, false);
-    if (e0 <= o_.acceptable_tol && e.dual_u <= o_.acceptable_dual_inf_tol &&
-        e.viol_u <= o_.acceptable_constr_viol_tol && e.compl_u <= o_.acceptable_compl_inf_tol) {
+    current_acceptable_ = e0 <= o_.acceptable_tol && e.dual_u <= o_.acceptable_dual_inf_tol &&
+                          e.viol_u <= o_.acceptable_constr_viol_tol &&
+                          e.compl_u <= o_.acceptable_compl_inf_tol;
+    if (current_acceptable_) {
       if (o_.acceptable_iter > 0 && ++acceptable_count_ >= o_.acceptable_iter)
         return finish("Solved_To_Acceptable_Level", true, true);
+      // Ipopt's backup: the last acceptable iterate, for a restoration phase called later at an
+      // almost feasible point.
+      acceptable_point_ = {x_, s_slk_, y_, zl_, zu_, vl_, vu_, g_, c_, f_, iter_};
     } else {
       acceptable_count_ = 0;
     }
+    const double primal_now = e.primal;
     if (iter_ >= o_.max_iter) return finish("Maximum_Iterations_Exceeded", false, false);
     if (time_up()) return finish("Maximum_CpuTime_Exceeded", false, false);
     // Monotone barrier update (Fiacco-McCormick), possibly several times.
@@ -1209,6 +1246,33 @@ nlp::Result Method::run(const nlp::Point* warm) {
       phi_cur_ = barrier(f_, x_, s_slk_);
     }
     if (resto_now || !line_search()) {
+      // Ipopt's rules before a restoration phase (BacktrackingLineSearch): at an acceptable point
+      // the solve ends there; at an almost feasible one (scaled violation <= tol / 100) a
+      // restoration phase cannot make progress, and the solve ends at the last acceptable
+      // iterate if there was one. Without them a nearly optimal point whose last steps stall
+      // (the climb: dual infeasibility 1e-7 against tol 1e-8) spends the rest of max_iter in
+      // restoration.
+      if (!(iter_ == 0 && o_.start_with_resto)) {
+        if (current_acceptable_) {
+          say("Restoration phase called at an acceptable point: the solve ends there.\n");
+          return finish("Solved_To_Acceptable_Level", true, true);
+        }
+        if (primal_now <= 1e-2 * o_.tol) {
+          if (acceptable_point_.iter < 0) {
+            say("Restoration phase called at an almost feasible point (violation " +
+                std::to_string(primal_now) + "), and no acceptable point to go back to.\n");
+            return finish("Restoration_Failed", false, false);
+          }
+          say("Restoration phase called at an almost feasible point: back to the acceptable "
+              "point of iteration " +
+              std::to_string(acceptable_point_.iter) + ".\n");
+          const AcceptablePoint& a = acceptable_point_;
+          x_ = a.x, s_slk_ = a.s, y_ = a.y, zl_ = a.zl, zu_ = a.zu, vl_ = a.vl, vu_ = a.vu;
+          g_ = a.g, c_ = a.c, f_ = a.f;
+          if (!eval_derivatives()) return finish("Invalid_Number_Detected", false, false);
+          return finish("Solved_To_Acceptable_Level", true, true);
+        }
+      }
       switch (restoration()) {
         case Resto::done:
           break;

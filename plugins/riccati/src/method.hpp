@@ -77,6 +77,8 @@ class Method {
   bool direction();
   bool factor_with_correction();
   bool factor_inertia_corrected();
+  bool factor_augmented();  // the penalized system, if positive definite (then selected)
+  void use_hard_rows();
   void build_condensed(bool with_hessian_terms);
   void solve_direction(const VectorXd& rhs_c, VectorXd& dx, VectorXd& ds, VectorXd& yplus);
   void dual_steps(const VectorXd& dx, const VectorXd& ds, VectorXd& dzl, VectorXd& dzu,
@@ -192,9 +194,17 @@ class Method {
   bool in_watchdog_ = false;
   Snapshot wd_;
   int acceptable_count_ = 0;
+  bool current_acceptable_ = false;  // the iterate passed the acceptable tests this iteration
+  struct AcceptablePoint {
+    VectorXd x, s, y, zl, zu, vl, vu, g, c;
+    double f = 0;
+    int iter = -1;  // -1: none yet
+  };
+  AcceptablePoint acceptable_point_;
   std::vector<double> fixed_mult_;
   std::string regularization_notes_;
   int n_delta_c_ = 0;
+  double last_residual_ = 0;                    // of the last solve_direction
   int n_augmented_ = 0;                         // Newton systems solved with the rows as a penalty
   int n_rank_refinements_ = 0;                  // rank_tol lowered after a residual
   int rank_futile_ = 0;                         // finer rank_tol trials in a row that did not help

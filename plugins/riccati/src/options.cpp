@@ -134,10 +134,12 @@ const nlp::OptionTable& option_table() {
                              "border: the last stage's rows get their multipliers from a Schur "
                              "complement beside the recursion; push: pushed back through the "
                              "dynamics like other state rows"),
-          OptionInfo::choice("equality_rows", {"hard", "augmented"},
+          OptionInfo::choice("equality_rows", {"hard", "augmented", "auto"},
                              "hard: the stage recursion eliminates them (rank decisions in u); "
-                             "augmented: condensed as penalties 1/augmented_delta and their "
-                             "multipliers iterated to the exact Newton step"),
+                             "augmented: also condensed as penalties 1/augmented_delta, their "
+                             "multipliers iterated to the exact Newton step, where that system "
+                             "is positive definite; auto: augmented only after a hard solve "
+                             "left a relative residual above 1e-8"),
           OptionInfo::real("augmented_delta", 1e-10, 1e-14, 1,
                            "The penalty's delta for equality_rows: augmented (scaled rows)"),
           OptionInfo::integer(
@@ -229,7 +231,10 @@ Settings read_settings(const nlp::OptionMap& o) {
   s.kkt_solver = text(o, "kkt_solver");
   s.rank_tol = real(o, "rank_tol");
   s.border_terminal_rows = text(o, "terminal_rows") == "border";
-  s.augmented_rows = text(o, "equality_rows") == "augmented";
+  const std::string rows = text(o, "equality_rows");
+  s.equality_rows = rows == "hard"        ? Settings::Rows::hard
+                    : rows == "augmented" ? Settings::Rows::augmented
+                                          : Settings::Rows::automatic;
   s.augmented_delta = real(o, "augmented_delta");
   s.print_level = integer(o, "print_level");
   return s;

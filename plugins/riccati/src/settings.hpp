@@ -43,7 +43,7 @@ struct Settings {
   std::string kkt_solver;
   double rank_tol;
   bool border_terminal_rows;
-  bool augmented_rows;  // equality_rows: augmented
+  enum class Rows { hard, augmented, automatic } equality_rows;
   double augmented_delta;
   int print_level;
 };
