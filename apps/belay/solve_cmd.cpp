@@ -27,6 +27,7 @@ struct SolveArgs {
   std::vector<std::string> coarse_sets;  // overrides of the coarse levels only
   bool warm_duals = false;
   double time_limit = 0;  // s of wall time for the solve; 0: none
+  int threads = 1;        // for the NLP's evaluations
 };
 }  // namespace
 
@@ -62,6 +63,11 @@ Command add_solve(CLI::App& app) {
                   "result.json then holds the last iterate, status time_limit, and the exit code "
                   "is 124")
       ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--threads", a->threads,
+                  "Evaluate the NLP's functions and derivatives on N threads (the same results "
+                  "as on one; the solver's own linear algebra is not threaded)")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
   cmd->footer(
       "Exit codes: 0 converged, 1 failed (result.json marked failed), 2 bad input (nothing "
       "solved), 124 time limit, 130 SIGINT, 143 SIGTERM. A first SIGINT or SIGTERM stops the "
@@ -137,6 +143,10 @@ Command add_solve(CLI::App& app) {
     }
     auto disc = run::transcribe(s);
     auto& nlp = disc->nlp();
+    if (a->threads > 1) {
+      const int used = nlp.set_threads(a->threads);
+      std::cout << fmt::format("belay: evaluations on {} thread{}\n", used, used > 1 ? "s" : "");
+    }
     const double setup_time =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() -
         continuation_time;

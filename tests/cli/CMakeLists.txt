@@ -330,3 +330,13 @@ belay_cli_test(riccati-solves-b3 0
   ARGS solve ${PROJECT_SOURCE_DIR}/benchmarks/problems/brachistochrone.yaml --set solver.plugin=riccati
        -o ${CMAKE_CURRENT_BINARY_DIR}/riccati-b3
   MATCH "EXIT: Solve_Succeeded" "Solve_Succeeded after 11 iterations, objective 1.8017475")
+
+# --threads: the evaluations on two threads, the same iterations and objective as on one.
+belay_cli_test(solve-threads 0
+  ARGS solve ${PROJECT_SOURCE_DIR}/benchmarks/problems/brachistochrone.yaml --set solver.plugin=riccati
+       --threads 2 -o ${CMAKE_CURRENT_BINARY_DIR}/solve-threads
+  MATCH "evaluations on 2 threads" "Solve_Succeeded after 11 iterations, objective 1.8017475")
+belay_cli_test(solve-threads-range 2
+  ARGS solve ${PROJECT_SOURCE_DIR}/benchmarks/problems/brachistochrone.yaml --threads 0
+       -o ${CMAKE_CURRENT_BINARY_DIR}/solve-threads-range
+  MATCH "--threads")

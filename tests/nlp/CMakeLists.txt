@@ -7,4 +7,5 @@ belay_add_test(test_nlp
     test_stage_structure.cpp
     test_fingerprint.cpp
     test_options.cpp
+    test_threads.cpp
   LIBS belay::nlp)

@@ -60,3 +60,19 @@ TEST_CASE("TimedProblem counts and times evaluations", "[nlp][timed]") {
   CHECK(p.counters().n_eval_f == 0);
   CHECK(p.counters().eval_time == 0);
 }
+
+TEST_CASE("TimedProblem passes set_threads to the problem it wraps", "[nlp][timed][threads]") {
+  // Hs071 keeps nlp::Problem's default (one thread); a problem that records the request shows
+  // that the wrapper forwards it and returns the inner answer.
+  test::Hs071 plain;
+  CHECK(TimedProblem(plain).set_threads(4) == 1);
+  struct Threaded : test::Hs071 {
+    int asked = 0;
+    int set_threads(int n) override {
+      asked = n;
+      return n - 1;
+    }
+  } threaded;
+  CHECK(TimedProblem(threaded).set_threads(3) == 2);
+  CHECK(threaded.asked == 3);
+}

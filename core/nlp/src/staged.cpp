@@ -1,6 +1,7 @@
 #include "belay/nlp/staged.hpp"
 
 #include "staged_view.hpp"
+#include "workers.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -48,9 +49,9 @@ StagedProblem::StagedProblem(StagedProblem&& other) noexcept
       instances_(std::move(other.instances_)),
       jac_(std::move(other.jac_)),
       hess_(std::move(other.hess_)),
-      z_(std::move(other.z_)),
-      out_(std::move(other.out_)),
-      work_(std::move(other.work_)),
+      scratch_(std::move(other.scratch_)),
+      workers_(std::move(other.workers_)),
+      costs_(std::move(other.costs_)),
       stage_decl_(std::move(other.stage_decl_)),
       stage_params_(other.stage_params_),
       explicit_dynamics_(other.explicit_dynamics_),
@@ -290,9 +291,10 @@ void StagedProblem::finalize() {
       in.hess_nz.push_back(it->second);
     }
   }
-  z_.assign(max_z, 0.0);
-  out_.assign(max_out, 0.0);
-  work_.assign(std::max<std::size_t>(max_work, 1), 0.0);
+  scratch_.assign(std::max<std::size_t>(scratch_.size(), 1),
+                  Scratch{std::vector<double>(max_z, 0.0), std::vector<double>(max_out, 0.0),
+                          std::vector<double>(std::max<std::size_t>(max_work, 1), 0.0)});
+  costs_.assign(instances_.size(), 0.0);
   finalized_ = true;
   if (!stage_decl_.empty()) {
     std::string why;
@@ -378,37 +380,53 @@ void StagedProblem::initial_guess(std::span<double> x0) const {
   std::copy(x0_.begin(), x0_.end(), x0.begin());
 }
 
-void StagedProblem::gather(const Instance& in, std::span<const double> x) {
-  for (std::size_t i = 0; i < in.vars.size(); ++i) z_[i] = x[in.vars[i]];
+int StagedProblem::set_threads(int n) {
+  check_finalized("set_threads");
+  n = std::clamp(n, 1, 64);
+  if (n == n_threads()) return n;
+  workers_.reset();
+  scratch_.resize(static_cast<std::size_t>(n), scratch_.front());
+  if (n > 1) workers_ = std::make_unique<detail::Workers>(n);
+  return n;
+}
+
+void StagedProblem::parallel(int n, const std::function<void(int, int, int)>& f) {
+  const int t_n = n_threads();
+  if (t_n == 1 || n < 2 * t_n) {
+    f(0, 0, n);
+    return;
+  }
+  workers_->run([&](int t) { f(t, n * t / t_n, n * (t + 1) / t_n); });
 }
 
 const double* StagedProblem::eval_instance(const Instance& in, Part part, std::span<const double> x,
-                                           double* dst, double sigma, const double* lambda) {
+                                           Scratch& sc, double* dst, double sigma,
+                                           const double* lambda) const {
   const Stage& s = blocks_[in.block];
-  if (dst == nullptr) dst = out_.data();
-  gather(in, x);
-  const double* args[4] = {z_.data(), in.params.data(), nullptr, nullptr};
+  if (dst == nullptr) dst = sc.out.data();
+  for (std::size_t i = 0; i < in.vars.size(); ++i) sc.z[i] = x[in.vars[i]];
+  const double* args[4] = {sc.z.data(), in.params.data(), nullptr, nullptr};
   double* res[2] = {nullptr, nullptr};
   switch (part) {
     case Part::cost:
       res[s.cost_slot] = dst;
-      s.cost.eval(args, res, work_.data());
+      s.cost.eval(args, res, sc.work.data());
       break;
     case Part::rows:
       res[s.g_slot] = dst;
-      s.g.eval(args, res, work_.data());
+      s.g.eval(args, res, sc.work.data());
       break;
     case Part::gradient:
     case Part::jacobian:
       res[0] = dst;
-      (part == Part::gradient ? s.grad : s.jac).eval(args, res, work_.data());
+      (part == Part::gradient ? s.grad : s.jac).eval(args, res, sc.work.data());
       break;
     case Part::hessian: {
       int k = 2;
       if (s.has_cost) args[k++] = &sigma;
       if (s.ng > 0) args[k++] = lambda;
       res[0] = dst;
-      s.hess.eval(args, res, work_.data());
+      s.hess.eval(args, res, sc.work.data());
       break;
     }
   }
@@ -417,9 +435,16 @@ const double* StagedProblem::eval_instance(const Instance& in, Part part, std::s
 
 bool StagedProblem::eval_f(std::span<const double> x, double& f) {
   check_finalized("eval_f");
-  f = 0;
-  for (const Instance& in : instances_)
-    if (blocks_[in.block].has_cost) f += *eval_instance(in, Part::cost, x);
+  parallel(n_instances(), [&](int t, int begin, int end) {
+    for (int i = begin; i < end; ++i) {
+      const Instance& in = instances_[static_cast<std::size_t>(i)];
+      if (blocks_[in.block].has_cost)
+        costs_[static_cast<std::size_t>(i)] = *eval_instance(in, Part::cost, x, scratch_[t]);
+    }
+  });
+  f = 0;  // summed in instance order whatever the threads
+  for (std::size_t i = 0; i < instances_.size(); ++i)
+    if (blocks_[instances_[i].block].has_cost) f += costs_[i];
   return std::isfinite(f);
 }
 
@@ -429,7 +454,7 @@ bool StagedProblem::eval_grad_f(std::span<const double> x, std::span<double> gra
   for (const Instance& in : instances_) {
     const Stage& s = blocks_[in.block];
     if (!s.has_cost) continue;
-    const double* v = eval_instance(in, Part::gradient, x);
+    const double* v = eval_instance(in, Part::gradient, x, scratch_[0]);
     for (std::size_t i = 0; i < s.grad_col.size(); ++i) grad[in.vars[s.grad_col[i]]] += v[i];
   }
   return all_finite(grad);
@@ -437,19 +462,28 @@ bool StagedProblem::eval_grad_f(std::span<const double> x, std::span<double> gra
 
 bool StagedProblem::eval_g(std::span<const double> x, std::span<double> g) {
   check_finalized("eval_g");
-  for (const Instance& in : instances_)
-    if (blocks_[in.block].ng > 0) eval_instance(in, Part::rows, x, g.data() + in.row0);
+  parallel(n_instances(), [&](int t, int begin, int end) {
+    for (int i = begin; i < end; ++i) {
+      const Instance& in = instances_[static_cast<std::size_t>(i)];
+      if (blocks_[in.block].ng > 0)
+        eval_instance(in, Part::rows, x, scratch_[t], g.data() + in.row0);
+    }
+  });
   return all_finite(g);
 }
 
 bool StagedProblem::eval_jac_g(std::span<const double> x, std::span<double> values) {
   check_finalized("eval_jac_g");
   std::fill(values.begin(), values.end(), 0.0);
-  for (const Instance& in : instances_) {
-    if (blocks_[in.block].ng == 0) continue;
-    const double* v = eval_instance(in, Part::jacobian, x);
-    for (std::size_t k = 0; k < in.jac_nz.size(); ++k) values[in.jac_nz[k]] += v[k];
-  }
+  // Each Jacobian nonzero belongs to one instance (its row's), so the ranges write apart.
+  parallel(n_instances(), [&](int t, int begin, int end) {
+    for (int i = begin; i < end; ++i) {
+      const Instance& in = instances_[static_cast<std::size_t>(i)];
+      if (blocks_[in.block].ng == 0) continue;
+      const double* v = eval_instance(in, Part::jacobian, x, scratch_[t]);
+      for (std::size_t k = 0; k < in.jac_nz.size(); ++k) values[in.jac_nz[k]] += v[k];
+    }
+  });
   return all_finite(values);
 }
 
@@ -460,7 +494,7 @@ bool StagedProblem::eval_hessian(std::span<const double> x, double sigma,
   std::fill(values.begin(), values.end(), 0.0);
   for (const Instance& in : instances_) {
     if (in.hess_nz.empty()) continue;
-    const double* v = eval_instance(in, Part::hessian, x, nullptr, sigma,
+    const double* v = eval_instance(in, Part::hessian, x, scratch_[0], nullptr, sigma,
                                     in.row0 >= 0 ? lambda.data() + in.row0 : nullptr);
     for (std::size_t j = 0; j < in.hess_nz.size(); ++j) values[in.hess_nz[j]] += v[j];
     for (int j : in.hess_twice) values[in.hess_nz[j]] += v[j];

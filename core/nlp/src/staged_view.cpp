@@ -167,19 +167,25 @@ void StagedView::check_sizes(const std::vector<StageBlocks>& blocks) const {
                                 " stages (use make_blocks())");
 }
 
+// The stages split into contiguous ranges, one per thread: an instance writes only into its own
+// stage's blocks, and each stage's sums keep the serial order of placed_.
 bool StagedView::eval_values(std::span<const double> x, std::vector<StageBlocks>& blocks) {
   p_->check_finalized("stage_structure()->eval_values");
   check_sizes(blocks);
-  for (StageBlocks& b : blocks) b.cost = 0;
-  for (const Placed& pl : placed_) {
-    const auto& in = p_->instances_[static_cast<std::size_t>(pl.instance)];
-    const auto& blk = p_->blocks_[static_cast<std::size_t>(in.block)];
-    StageBlocks& b = blocks[static_cast<std::size_t>(pl.stage)];
-    if (blk.has_cost) b.cost += *p_->eval_instance(in, StagedProblem::Part::cost, x);
-    if (blk.ng > 0)
-      p_->eval_instance(in, StagedProblem::Part::rows, x,
-                        (pl.dynamics ? b.dynamics : b.g).data() + pl.row_pos);
-  }
+  p_->parallel(n_stages(), [&](int t, int begin, int end) {
+    StagedProblem::Scratch& sc = p_->scratch_[static_cast<std::size_t>(t)];
+    for (int k = begin; k < end; ++k) blocks[static_cast<std::size_t>(k)].cost = 0;
+    for (const Placed& pl : placed_) {
+      if (pl.stage < begin || pl.stage >= end) continue;
+      const auto& in = p_->instances_[static_cast<std::size_t>(pl.instance)];
+      const auto& blk = p_->blocks_[static_cast<std::size_t>(in.block)];
+      StageBlocks& b = blocks[static_cast<std::size_t>(pl.stage)];
+      if (blk.has_cost) b.cost += *p_->eval_instance(in, StagedProblem::Part::cost, x, sc);
+      if (blk.ng > 0)
+        p_->eval_instance(in, StagedProblem::Part::rows, x, sc,
+                          (pl.dynamics ? b.dynamics : b.g).data() + pl.row_pos);
+    }
+  });
   return std::all_of(blocks.begin(), blocks.end(),
                      [](const StageBlocks& b) { return finite(b, true, false, false); });
 }
@@ -187,27 +193,32 @@ bool StagedView::eval_values(std::span<const double> x, std::vector<StageBlocks>
 bool StagedView::eval_jacobians(std::span<const double> x, std::vector<StageBlocks>& blocks) {
   p_->check_finalized("stage_structure()->eval_jacobians");
   check_sizes(blocks);
-  for (StageBlocks& b : blocks) {
-    b.dynamics_jacobian.setZero();
-    b.g_jacobian.setZero();
-    b.gradient.setZero();
-  }
-  for (const Placed& pl : placed_) {
-    const auto& in = p_->instances_[static_cast<std::size_t>(pl.instance)];
-    const auto& blk = p_->blocks_[static_cast<std::size_t>(in.block)];
-    StageBlocks& b = blocks[static_cast<std::size_t>(pl.stage)];
-    if (blk.has_cost) {
-      const double* v = p_->eval_instance(in, StagedProblem::Part::gradient, x);
-      for (std::size_t n = 0; n < blk.grad_col.size(); ++n)
-        b.gradient[pl.col[static_cast<std::size_t>(blk.grad_col[n])]] += v[n];
+  p_->parallel(n_stages(), [&](int t, int begin, int end) {
+    StagedProblem::Scratch& sc = p_->scratch_[static_cast<std::size_t>(t)];
+    for (int k = begin; k < end; ++k) {
+      StageBlocks& b = blocks[static_cast<std::size_t>(k)];
+      b.dynamics_jacobian.setZero();
+      b.g_jacobian.setZero();
+      b.gradient.setZero();
     }
-    if (blk.ng > 0) {
-      Eigen::MatrixXd& J = pl.dynamics ? b.dynamics_jacobian : b.g_jacobian;
-      const double* v = p_->eval_instance(in, StagedProblem::Part::jacobian, x);
-      for (std::size_t n = 0; n < blk.jac_row.size(); ++n)
-        J(pl.row_pos + blk.jac_row[n], pl.col[static_cast<std::size_t>(blk.jac_col[n])]) += v[n];
+    for (const Placed& pl : placed_) {
+      if (pl.stage < begin || pl.stage >= end) continue;
+      const auto& in = p_->instances_[static_cast<std::size_t>(pl.instance)];
+      const auto& blk = p_->blocks_[static_cast<std::size_t>(in.block)];
+      StageBlocks& b = blocks[static_cast<std::size_t>(pl.stage)];
+      if (blk.has_cost) {
+        const double* v = p_->eval_instance(in, StagedProblem::Part::gradient, x, sc);
+        for (std::size_t n = 0; n < blk.grad_col.size(); ++n)
+          b.gradient[pl.col[static_cast<std::size_t>(blk.grad_col[n])]] += v[n];
+      }
+      if (blk.ng > 0) {
+        Eigen::MatrixXd& J = pl.dynamics ? b.dynamics_jacobian : b.g_jacobian;
+        const double* v = p_->eval_instance(in, StagedProblem::Part::jacobian, x, sc);
+        for (std::size_t n = 0; n < blk.jac_row.size(); ++n)
+          J(pl.row_pos + blk.jac_row[n], pl.col[static_cast<std::size_t>(blk.jac_col[n])]) += v[n];
+      }
     }
-  }
+  });
   return std::all_of(blocks.begin(), blocks.end(),
                      [](const StageBlocks& b) { return finite(b, false, true, false); });
 }
@@ -217,21 +228,25 @@ bool StagedView::eval_hessians(std::span<const double> x, double sigma,
   p_->check_finalized("stage_structure()->eval_hessians");
   check_sizes(blocks);
   if (!p_->has_hessian_) return false;
-  for (StageBlocks& b : blocks) b.hessian.setZero();
-  for (const Placed& pl : placed_) {
-    const auto& in = p_->instances_[static_cast<std::size_t>(pl.instance)];
-    const auto& blk = p_->blocks_[static_cast<std::size_t>(in.block)];
-    if (blk.hess_row.empty()) continue;
-    Eigen::MatrixXd& H = blocks[static_cast<std::size_t>(pl.stage)].hessian;
-    const double* v = p_->eval_instance(in, StagedProblem::Part::hessian, x, nullptr, sigma,
-                                        in.row0 >= 0 ? lambda.data() + in.row0 : nullptr);
-    for (std::size_t n = 0; n < blk.hess_row.size(); ++n) {
-      const int a = pl.col[static_cast<std::size_t>(blk.hess_row[n])];
-      const int c = pl.col[static_cast<std::size_t>(blk.hess_col[n])];
-      H(a, c) += v[n];
-      if (blk.hess_row[n] != blk.hess_col[n]) H(c, a) += v[n];
+  p_->parallel(n_stages(), [&](int t, int begin, int end) {
+    StagedProblem::Scratch& sc = p_->scratch_[static_cast<std::size_t>(t)];
+    for (int k = begin; k < end; ++k) blocks[static_cast<std::size_t>(k)].hessian.setZero();
+    for (const Placed& pl : placed_) {
+      if (pl.stage < begin || pl.stage >= end) continue;
+      const auto& in = p_->instances_[static_cast<std::size_t>(pl.instance)];
+      const auto& blk = p_->blocks_[static_cast<std::size_t>(in.block)];
+      if (blk.hess_row.empty()) continue;
+      Eigen::MatrixXd& H = blocks[static_cast<std::size_t>(pl.stage)].hessian;
+      const double* v = p_->eval_instance(in, StagedProblem::Part::hessian, x, sc, nullptr, sigma,
+                                          in.row0 >= 0 ? lambda.data() + in.row0 : nullptr);
+      for (std::size_t n = 0; n < blk.hess_row.size(); ++n) {
+        const int a = pl.col[static_cast<std::size_t>(blk.hess_row[n])];
+        const int c = pl.col[static_cast<std::size_t>(blk.hess_col[n])];
+        H(a, c) += v[n];
+        if (blk.hess_row[n] != blk.hess_col[n]) H(c, a) += v[n];
+      }
     }
-  }
+  });
   return std::all_of(blocks.begin(), blocks.end(),
                      [](const StageBlocks& b) { return finite(b, false, false, true); });
 }

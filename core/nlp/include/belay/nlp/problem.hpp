@@ -69,6 +69,13 @@ class Problem {
   virtual std::vector<Block> variable_blocks() const { return {}; }
   virtual std::vector<Block> constraint_blocks() const { return {}; }
 
+  // Spreads the evaluations over up to n threads if the problem can (the same results as one
+  // thread); returns the number it uses. The default evaluates on the caller's thread only.
+  virtual int set_threads(int n) {
+    (void)n;
+    return 1;
+  }
+
   // The problem as a chain of stages, for structure-exploiting solvers (stage_structure.hpp);
   // null if it has none, and then stage_structure_error() says why. Owned by the problem.
   virtual StageStructure* stage_structure() { return nullptr; }

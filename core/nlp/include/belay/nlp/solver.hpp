@@ -57,7 +57,7 @@ class Solver {
  public:
   // Names for core/plugin (Registry::create<nlp::Solver>("ipopt", options)); change the "/1"
   // when this interface changes incompatibly.
-  static constexpr const char* plugin_interface = "belay::nlp::Solver/2";
+  static constexpr const char* plugin_interface = "belay::nlp::Solver/3";
   static constexpr const char* plugin_kind = "nlp_solver";
 
   virtual ~Solver() = default;

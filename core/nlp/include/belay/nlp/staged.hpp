@@ -19,6 +19,12 @@
 // Evaluation does not allocate; buffers are sized by finalize(). (A numeric
 // block may allocate inside its own evaluation.)
 //
+// Threads. set_threads(n) spreads eval_f, eval_g, eval_jac_g and the stage view's evaluations
+// over n threads (instances, or stages, in contiguous ranges; each thread with its own scratch).
+// The results are bitwise the serial ones: every sum keeps its serial order (the cost is summed
+// over instances after they are evaluated). The gradient and the global Hessian, whose entries
+// several instances share, stay serial. Functions allow concurrent evaluation (sym/function.hpp).
+//
 // Stages. A transcription that knows its stages declares them (declare_stages): which variables
 // form x_k and u_k, which are global parameters. finalize() then places every instance in the
 // stage it belongs to, and the problem publishes that stage structure (stage_structure.hpp),
@@ -26,6 +32,7 @@
 // instance does not fit.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -37,6 +44,9 @@
 namespace belay::nlp {
 
 class StagedView;
+namespace detail {
+class Workers;
+}
 
 class StagedProblem : public Problem {
  public:
@@ -104,6 +114,7 @@ class StagedProblem : public Problem {
   int n_instances() const { return static_cast<int>(instances_.size()); }
 
   // ---- nlp::Problem ----
+  int set_threads(int n) override;  // 1 .. 64; returns the number used
   int n_var() const override { return n_var_; }
   int n_con() const override { return n_con_; }
   void bounds(std::span<double> x_lb, std::span<double> x_ub, std::span<double> g_lb,
@@ -149,13 +160,19 @@ class StagedProblem : public Problem {
     // they land on the global diagonal and count twice (H_ij and H_ji).
     std::vector<int> hess_twice;
   };
-  void gather(const Instance& in, std::span<const double> x);
-  // One instance's part at x, written to dst (or to the scratch out_ if dst is null); returns
+  // One thread's buffers.
+  struct Scratch {
+    std::vector<double> z, out, work;
+  };
+  // One instance's part at x, written to dst (or to the scratch's out if dst is null); returns
   // where. lambda: the instance's own multipliers (hessian only).
   enum class Part { cost, gradient, rows, jacobian, hessian };
-  const double* eval_instance(const Instance& in, Part part, std::span<const double> x,
+  const double* eval_instance(const Instance& in, Part part, std::span<const double> x, Scratch& sc,
                               double* dst = nullptr, double sigma = 0,
-                              const double* lambda = nullptr);
+                              const double* lambda = nullptr) const;
+  // Runs f(t, begin, end) over n_threads() contiguous ranges of [0, n) (serially if 1 thread).
+  void parallel(int n, const std::function<void(int, int, int)>& f);
+  int n_threads() const { return static_cast<int>(scratch_.size()); }
   void finalize_function_block(Stage& s);
   void check_finalized(const char* what) const;
 
@@ -168,8 +185,10 @@ class StagedProblem : public Problem {
   std::vector<Stage> blocks_;
   std::vector<Instance> instances_;
   Pattern jac_, hess_;
-  // scratch, sized by finalize()
-  std::vector<double> z_, out_, work_;
+  // scratch per thread, sized by finalize() and set_threads(); the threads beyond the first
+  std::vector<Scratch> scratch_;
+  std::unique_ptr<detail::Workers> workers_;
+  std::vector<double> costs_;  // per instance, for eval_f
   // stages: declared, then placed by finalize()
   std::vector<StageDeclaration> stage_decl_;
   Range stage_params_;

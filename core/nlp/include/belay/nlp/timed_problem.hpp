@@ -38,6 +38,7 @@ class TimedProblem final : public Problem {
   std::vector<Block> constraint_blocks() const override { return inner_.constraint_blocks(); }
   // Forwarded as it is: evaluations through the stage view are not counted.
   StageStructure* stage_structure() override { return inner_.stage_structure(); }
+  int set_threads(int n) override { return inner_.set_threads(n); }
   std::string stage_structure_error() const override { return inner_.stage_structure_error(); }
 
   bool eval_f(std::span<const double> x, double& f) override;

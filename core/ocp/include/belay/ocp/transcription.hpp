@@ -68,7 +68,7 @@ class Discretization {
 
 class Transcription {
  public:
-  static constexpr const char* plugin_interface = "belay::ocp::Transcription/3";
+  static constexpr const char* plugin_interface = "belay::ocp::Transcription/4";
   static constexpr const char* plugin_kind = "transcription";
 
   virtual ~Transcription() = default;

@@ -1,0 +1,147 @@
+// StagedProblem::set_threads: evaluations spread over threads give bitwise the results of one
+// thread, on the flat NLP and on the stage view, and switching back and forth is allowed.
+#include <catch2/catch.hpp>
+
+#include <random>
+
+#include "belay/nlp/stage_structure.hpp"
+#include "belay/nlp/staged.hpp"
+
+using namespace belay;
+using nlp::StagedProblem;
+using sym::Expr;
+using sym::VectorX;
+
+namespace {
+
+// A damped pendulum on K stages, x = (angle, rate), u = torque, a free gain p:
+//   x_{k+1} = x_k + h (rate, -sin(angle) - p rate + u),  |u| sin(angle) <= 1 as a path row,
+//   cost (angle - 1)^2 + u^2 cos(rate) per stage, and a final row angle * rate = 0.
+struct Pendulum {
+  const int K;
+  int x(int k) const { return 3 * k; }
+  int u(int k) const { return 3 * k + 2; }
+  int p() const { return 3 * (K - 1) + 2; }
+  int n() const { return p() + 1; }
+
+  explicit Pendulum(int stages) : K(stages), nlp(3 * (stages - 1) + 3) {
+    const VectorX X = sym::symbols("x", 2), U = sym::symbols("u", 1), XN = sym::symbols("xn", 2),
+                  P = sym::symbols("p", 1);
+    const double h = 0.05;
+    VectorX dyn(2);
+    dyn[0] = X[0] + h * X[1] - XN[0];
+    dyn[1] = X[1] + h * (-sym::sin(X[0]) - P[0] * X[1] + U[0]) - XN[1];
+    VectorX all(6);
+    all << X[0], X[1], U[0], XN[0], XN[1], P[0];
+    const int d = nlp.add_block("dynamics", all, VectorX(0), nullptr, dyn);
+    VectorX zp(3);
+    zp << X[0], X[1], U[0];
+    VectorX row(1);
+    row[0] = U[0] * sym::sin(X[0]);
+    const Expr cost = (X[0] - 1.0) * (X[0] - 1.0) + U[0] * U[0] * sym::cos(X[1]);
+    const int path = nlp.add_block("path", zp, VectorX(0), &cost, row);
+    VectorX fin(1);
+    fin[0] = X[0] * X[1];
+    const int final = nlp.add_block("final", X, VectorX(0), nullptr, fin);
+    for (int k = 0; k + 1 < K; ++k) {
+      nlp.add_instance(d, {x(k), x(k) + 1, u(k), x(k + 1), x(k + 1) + 1, p()}, {}, {0, 0}, {0, 0});
+      nlp.add_instance(path, {x(k), x(k) + 1, u(k)}, {}, {-1}, {1});
+    }
+    nlp.add_instance(final, {x(K - 1), x(K - 1) + 1}, {}, {0}, {0});
+    std::vector<StagedProblem::StageDeclaration> st;
+    for (int k = 0; k + 1 < K; ++k) st.push_back({{x(k), 2}, {u(k), 1}});
+    st.push_back({{x(K - 1), 2}, {}});
+    nlp.declare_stages(std::move(st), {p(), 1}, true);
+    nlp.finalize();
+  }
+  StagedProblem nlp;
+};
+
+std::vector<double> random_vector(std::size_t n, unsigned seed) {
+  std::mt19937 gen(seed);
+  std::uniform_real_distribution<double> d(-2, 2);
+  std::vector<double> v(n);
+  for (double& e : v) e = d(gen);
+  return v;
+}
+
+// Everything the problem evaluates at (x, lambda), flat and per stage.
+struct Values {
+  double f = 0;
+  std::vector<double> grad, g, jac, hess;
+  std::vector<nlp::StageBlocks> blocks;
+};
+
+Values evaluate(StagedProblem& p, const std::vector<double>& x, const std::vector<double>& lambda) {
+  Values v;
+  v.grad.resize(static_cast<std::size_t>(p.n_var()));
+  v.g.resize(static_cast<std::size_t>(p.n_con()));
+  v.jac.resize(static_cast<std::size_t>(p.jacobian_pattern().nnz()));
+  v.hess.resize(static_cast<std::size_t>(p.hessian_pattern().nnz()));
+  REQUIRE(p.eval_f(x, v.f));
+  REQUIRE(p.eval_grad_f(x, v.grad));
+  REQUIRE(p.eval_g(x, v.g));
+  REQUIRE(p.eval_jac_g(x, v.jac));
+  REQUIRE(p.eval_hessian(x, 0.7, lambda, v.hess));
+  nlp::StageStructure* ss = p.stage_structure();
+  REQUIRE(ss != nullptr);
+  v.blocks = ss->make_blocks();
+  REQUIRE(ss->eval_values(x, v.blocks));
+  REQUIRE(ss->eval_jacobians(x, v.blocks));
+  REQUIRE(ss->eval_hessians(x, 0.7, lambda, v.blocks));
+  return v;
+}
+
+void require_identical(const Values& a, const Values& b) {
+  CHECK(a.f == b.f);
+  CHECK(a.grad == b.grad);
+  CHECK(a.g == b.g);
+  CHECK(a.jac == b.jac);
+  CHECK(a.hess == b.hess);
+  REQUIRE(a.blocks.size() == b.blocks.size());
+  for (std::size_t k = 0; k < a.blocks.size(); ++k) {
+    INFO("stage " << k);
+    CHECK(a.blocks[k].cost == b.blocks[k].cost);
+    CHECK(a.blocks[k].g == b.blocks[k].g);
+    CHECK(a.blocks[k].dynamics == b.blocks[k].dynamics);
+    CHECK(a.blocks[k].gradient == b.blocks[k].gradient);
+    CHECK(a.blocks[k].g_jacobian == b.blocks[k].g_jacobian);
+    CHECK(a.blocks[k].dynamics_jacobian == b.blocks[k].dynamics_jacobian);
+    CHECK(a.blocks[k].hessian == b.blocks[k].hessian);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("StagedProblem: evaluations on several threads equal one thread's, bitwise",
+          "[nlp][threads]") {
+  Pendulum pend(41);
+  StagedProblem& p = pend.nlp;
+  const auto x = random_vector(static_cast<std::size_t>(p.n_var()), 5);
+  const auto lambda = random_vector(static_cast<std::size_t>(p.n_con()), 6);
+  REQUIRE(p.set_threads(1) == 1);
+  const Values one = evaluate(p, x, lambda);
+  for (int n : {2, 3, 7}) {
+    INFO(n << " threads");
+    REQUIRE(p.set_threads(n) == n);
+    for (int repeat = 0; repeat < 3; ++repeat) require_identical(evaluate(p, x, lambda), one);
+  }
+  // Back to one thread, and a problem too small to split (fewer stages than twice the threads).
+  CHECK(p.set_threads(1) == 1);
+  require_identical(evaluate(p, x, lambda), one);
+  Pendulum small(3);
+  CHECK(small.nlp.set_threads(4) == 4);
+  const auto xs = random_vector(static_cast<std::size_t>(small.nlp.n_var()), 7);
+  const auto ls = random_vector(static_cast<std::size_t>(small.nlp.n_con()), 8);
+  const Values s4 = evaluate(small.nlp, xs, ls);
+  small.nlp.set_threads(1);
+  require_identical(evaluate(small.nlp, xs, ls), s4);
+  // Out of range: clamped.
+  CHECK(p.set_threads(0) == 1);
+  CHECK(p.set_threads(1000) == 64);
+}
+
+TEST_CASE("StagedProblem: set_threads needs a finalized problem", "[nlp][threads]") {
+  StagedProblem p(2);
+  CHECK_THROWS_WITH(p.set_threads(2), Catch::Contains("set_threads"));
+}
