@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <random>
+#include <tuple>
 
 #include "belay/nlp/stage_structure.hpp"
 #include "belay/nlp/staged.hpp"
@@ -94,10 +95,8 @@ Values evaluate(StagedProblem& p, const std::vector<double>& x, const std::vecto
 
 void require_identical(const Values& a, const Values& b) {
   CHECK(a.f == b.f);
-  CHECK(a.grad == b.grad);
-  CHECK(a.g == b.g);
-  CHECK(a.jac == b.jac);
-  CHECK(a.hess == b.hess);
+  // The flat vectors: gradient, rows, Jacobian and Hessian values.
+  CHECK(std::tie(a.grad, a.g, a.jac, a.hess) == std::tie(b.grad, b.g, b.jac, b.hess));
   REQUIRE(a.blocks.size() == b.blocks.size());
   for (std::size_t k = 0; k < a.blocks.size(); ++k) {
     INFO("stage " << k);
