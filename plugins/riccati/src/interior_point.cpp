@@ -812,6 +812,73 @@ void Method::accept_step(double alpha_pr, double alpha_du, const VectorXd& dx, c
   alpha_du_ = alpha_du;
 }
 
+void Method::restore_point(const SavedPoint& a) {
+  x_ = a.x, s_slk_ = a.s, y_ = a.y, zl_ = a.zl, zu_ = a.zu, vl_ = a.vl, vu_ = a.vu;
+  g_ = a.g, c_ = a.c, f_ = a.f;
+}
+
+// The barrier problem's primal-dual error at the current iterate and its derivatives: the 1-norms
+// of the dual infeasibility, the rows and the complementarity (x_j - l_j) z_j - mu, over their
+// number of entries (Ipopt's primal_dual_system_error).
+double Method::primal_dual_error(double mu) const {
+  VectorXd lam = dg_.cwiseProduct(y_);
+  VectorXd jty(n_);
+  map_->jacobian_transpose_times(blocks_, cs(lam), ms(jty));
+  double sum = 0;
+  int count = 0;
+  for (int j = 0; j < n_; ++j) {
+    if (fixed_[z(j)]) continue;
+    sum += std::abs(df_ * grad_[j] + jty[j] - zl_[j] + zu_[j]);
+    ++count;
+    if (has_l_[z(j)]) sum += std::abs((x_[j] - xl_[j]) * zl_[j] - mu), ++count;
+    if (has_u_[z(j)]) sum += std::abs((xu_[j] - x_[j]) * zu_[j] - mu), ++count;
+  }
+  for (int j = 0; j < ms_; ++j) {
+    sum += std::abs(-y_[slack_row_[z(j)]] - vl_[j] + vu_[j]);
+    ++count;
+    if (has_sl_[z(j)]) sum += std::abs((s_slk_[j] - sl_[j]) * vl_[j] - mu), ++count;
+    if (has_su_[z(j)]) sum += std::abs((su_[j] - s_slk_[j]) * vu_[j] - mu), ++count;
+  }
+  sum += c_.lpNorm<1>();
+  count += m_;
+  return sum / std::max(1, count);
+}
+
+// One step of Ipopt's soft restoration phase along the current direction: the primal and dual
+// variables move by the same alpha (both fractions to the boundary). Taken if the original filter
+// accepts the point (`original`, the phase ends) or if the primal-dual error falls by
+// soft_resto_pderror_reduction_factor; otherwise the iterate is left as it was.
+bool Method::soft_restoration_step(bool& original) {
+  original = false;
+  const double alpha = std::min(fraction_to_boundary(dx_, ds_, tau_),
+                                dual_fraction_to_boundary(dzl_, dzu_, dvl_, dvu_, tau_));
+  const VectorXd xt = x_ + alpha * dx_, st = s_slk_ + alpha * ds_;
+  double ft = 0;
+  VectorXd gt, ct;
+  if (!eval_values(xt, ft, gt)) return false;
+  residual(gt, st, ct);
+  const double th = theta(ct), ph = barrier(ft, xt, st);
+  if (!std::isfinite(th) || !std::isfinite(ph)) return false;
+  ls_trials_ = 1;
+  if (acceptable(th, ph, 0.0) != Accept::no) {
+    original = true;
+    take_trial(xt, st, ft, gt, ct, alpha, alpha, dx_, ds_, yplus_, dzl_, dzu_, dvl_, dvu_);
+    alpha_char_ = 'S';
+    return true;
+  }
+  const double before = primal_dual_error(mu_);
+  const SavedPoint keep{x_, s_slk_, y_, zl_, zu_, vl_, vu_, g_, c_, f_, iter_};
+  take_trial(xt, st, ft, gt, ct, alpha, alpha, dx_, ds_, yplus_, dzl_, dzu_, dvl_, dvu_);
+  if (eval_derivatives() &&
+      primal_dual_error(mu_) <= o_.soft_resto_pderror_reduction_factor * before) {
+    alpha_char_ = 's';
+    return true;
+  }
+  restore_point(keep);
+  eval_derivatives();  // back to the current point's derivatives
+  return false;
+}
+
 bool Method::line_search() {
   tau_ = std::max(o_.tau_min, 1 - mu_);
   theta_cur_ = theta(c_);
@@ -1245,7 +1312,35 @@ nlp::Result Method::run(const nlp::Point* warm) {
       theta_cur_ = theta(c_);
       phi_cur_ = barrier(f_, x_, s_slk_);
     }
-    if (resto_now || !line_search()) {
+    bool accepted = false;
+    if (!resto_now) {
+      if (in_soft_resto_) {
+        // Ipopt's soft restoration phase, continued: at most max_soft_resto_iters steps.
+        tau_ = std::max(o_.tau_min, 1 - mu_);
+        tiny_step_ = false;
+        theta_cur_ = theta(c_);
+        phi_cur_ = barrier(f_, x_, s_slk_);
+        bool original = false;
+        accepted =
+            ++soft_resto_count_ <= o_.max_soft_resto_iters && soft_restoration_step(original);
+        if (accepted && original) in_soft_resto_ = false, soft_resto_count_ = 0;
+      } else {
+        accepted = line_search();
+        if (!accepted && o_.soft_resto_pderror_reduction_factor > 0) {
+          // Before a restoration phase, Ipopt tries the same direction with one step length for
+          // primal and dual variables, kept if it lowers the barrier problem's primal-dual error
+          // (its soft restoration phase, BacktrackingLineSearch). The failing point enters the
+          // filter first, as for a restoration phase.
+          add_to_filter(theta_cur_, phi_cur_);
+          bool original = false;
+          accepted = soft_restoration_step(original);
+          if (accepted && !original) in_soft_resto_ = true, soft_resto_count_ = 0;
+        }
+      }
+    }
+    if (!accepted) {
+      in_soft_resto_ = false;
+      soft_resto_count_ = 0;
       // Ipopt's rules before a restoration phase (BacktrackingLineSearch): at an acceptable point
       // the solve ends there; at an almost feasible one (scaled violation <= tol / 100) a
       // restoration phase cannot make progress, and the solve ends at the last acceptable
@@ -1266,9 +1361,7 @@ nlp::Result Method::run(const nlp::Point* warm) {
           say("Restoration phase called at an almost feasible point: back to the acceptable "
               "point of iteration " +
               std::to_string(acceptable_point_.iter) + ".\n");
-          const AcceptablePoint& a = acceptable_point_;
-          x_ = a.x, s_slk_ = a.s, y_ = a.y, zl_ = a.zl, zu_ = a.zu, vl_ = a.vl, vu_ = a.vu;
-          g_ = a.g, c_ = a.c, f_ = a.f;
+          restore_point(acceptable_point_);
           if (!eval_derivatives()) return finish("Invalid_Number_Detected", false, false);
           return finish("Solved_To_Acceptable_Level", true, true);
         }
@@ -1279,6 +1372,13 @@ nlp::Result Method::run(const nlp::Point* warm) {
         case Resto::infeasible:
           return finish("Infeasible_Problem_Detected", false, false);
         case Resto::failed:
+          if (acceptable_point_.iter >= 0) {  // Ipopt: back to the last acceptable iterate
+            say("Restoration phase failed: back to the acceptable point of iteration " +
+                std::to_string(acceptable_point_.iter) + ".\n");
+            restore_point(acceptable_point_);
+            if (!eval_derivatives()) return finish("Invalid_Number_Detected", false, false);
+            return finish("Solved_To_Acceptable_Level", true, true);
+          }
           return finish("Restoration_Failed", false, false);
         case Resto::stopped:
           return finish("User_Requested_Stop", false, false);

@@ -94,6 +94,11 @@ class Method {
   enum class Accept { no, f_type, h_type };
   Accept acceptable(double theta_t, double phi_t, double alpha) const;
   bool line_search();
+  // Ipopt's soft restoration phase (BacktrackingLineSearch::TrySoftRestoStep).
+  bool soft_restoration_step(bool& original);
+  double primal_dual_error(double mu) const;
+  struct SavedPoint;
+  void restore_point(const SavedPoint& p);
   bool backtrack(double alpha_max, double alpha_du, bool skip_first);
   // ---- feasibility restoration (restoration.cpp) ----
   enum class Resto { done, infeasible, failed, stopped, max_iter };
@@ -195,12 +200,14 @@ class Method {
   Snapshot wd_;
   int acceptable_count_ = 0;
   bool current_acceptable_ = false;  // the iterate passed the acceptable tests this iteration
-  struct AcceptablePoint {
+  struct SavedPoint {                // an iterate, without its derivatives
     VectorXd x, s, y, zl, zu, vl, vu, g, c;
     double f = 0;
     int iter = -1;  // -1: none yet
   };
-  AcceptablePoint acceptable_point_;
+  SavedPoint acceptable_point_;  // the last acceptable iterate
+  bool in_soft_resto_ = false;   // in Ipopt's soft restoration phase
+  int soft_resto_count_ = 0;
   std::vector<double> fixed_mult_;
   std::string regularization_notes_;
   int n_delta_c_ = 0;

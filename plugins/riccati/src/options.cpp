@@ -102,6 +102,13 @@ const nlp::OptionTable& option_table() {
           OptionInfo::real("jacobian_regularization_exponent", 0.25, 0, inf,
                            "See jacobian_regularization_value"),
           // Restoration.
+          // Ipopt's default is 0.9999. Off here: on the rappelling climb and the gap's first
+          // stage its steps (alpha about 1e-3) led to worse ends (docs/riccati.md).
+          OptionInfo::real("soft_resto_pderror_reduction_factor", 0, 0, inf,
+                           "Soft restoration: the primal-dual error must fall by this factor "
+                           "(0: no soft restoration phase; Ipopt's default is 0.9999)"),
+          OptionInfo::integer("max_soft_resto_iters", 10, 0, int_max,
+                              "Soft restoration steps in a row before a restoration phase"),
           OptionInfo::real("required_infeasibility_reduction", 0.9, 0, 1,
                            "Restoration ends when the infeasibility fell by this factor"),
           OptionInfo::real("resto_penalty_parameter", 1000, 0, inf,
@@ -223,6 +230,8 @@ Settings read_settings(const nlp::OptionMap& o) {
   s.jacobian_regularization_exponent = real(o, "jacobian_regularization_exponent");
   s.required_infeasibility_reduction = real(o, "required_infeasibility_reduction");
   s.resto_penalty_parameter = real(o, "resto_penalty_parameter");
+  s.soft_resto_pderror_reduction_factor = real(o, "soft_resto_pderror_reduction_factor");
+  s.max_soft_resto_iters = integer(o, "max_soft_resto_iters");
   s.max_resto_iter = integer(o, "max_resto_iter");
   s.resto_relax_dynamics = text(o, "resto_relax_dynamics") == "yes";
   s.start_with_resto = text(o, "start_with_resto") == "yes";

@@ -35,7 +35,9 @@ struct Settings {
       perturb_inc_fact_first, perturb_inc_fact, perturb_dec_fact, jacobian_regularization_value,
       jacobian_regularization_exponent;
   // Restoration.
-  double required_infeasibility_reduction, resto_penalty_parameter;
+  double required_infeasibility_reduction, resto_penalty_parameter,
+      soft_resto_pderror_reduction_factor;
+  int max_soft_resto_iters;
   int max_resto_iter;
   bool resto_relax_dynamics, start_with_resto;
   double constr_mult_reset_threshold, bound_mult_reset_threshold;
