@@ -291,9 +291,8 @@ void StagedProblem::finalize() {
       in.hess_nz.push_back(it->second);
     }
   }
-  scratch_.assign(std::max<std::size_t>(scratch_.size(), 1),
-                  Scratch{std::vector<double>(max_z, 0.0), std::vector<double>(max_out, 0.0),
-                          std::vector<double>(std::max<std::size_t>(max_work, 1), 0.0)});
+  scratch_.assign(1, Scratch{std::vector<double>(max_z, 0.0), std::vector<double>(max_out, 0.0),
+                             std::vector<double>(std::max<std::size_t>(max_work, 1), 0.0)});
   costs_.assign(instances_.size(), 0.0);
   finalized_ = true;
   if (!stage_decl_.empty()) {

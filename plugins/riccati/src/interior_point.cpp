@@ -310,13 +310,7 @@ void Method::solve_direction(const VectorXd& rhs_c, VectorXd& dx, VectorXd& ds, 
     row_shift_[i] = sigma_s_[j] * rhs_c[i] + gphis[j];
   }
   ybar_ = y_;
-  auto assemble = [&]() {
-    if (soft_)
-      for (int i = 0; i < m_; ++i)
-        if (kind_[z(i)] == RowKind::equality) row_shift_[i] = ybar_[i] + rhs_c[i] / delta_c_;
-    map_->assemble_vectors(blocks_, cs(qp_grad_), cs(row_shift_), cs(dg_), cs(rhs_c), shape_, *qp_);
-  };
-  assemble();
+  assemble_vectors(rhs_c);
   // A residual left after refinement means the recursion pushed back rows whose small control
   // part mattered (rank_tol too coarse for this problem's scales): factor again with a finer
   // tolerance, kept for the rest of the solve, as long as that gives the right inertia.
@@ -451,11 +445,17 @@ double Method::augmented_multipliers(const VectorXd& rhs_c) {
                   miss, cg_miss);
     say(buf);
   }
-  // The system's vectors for the step as computed (second-order corrections reuse them).
-  for (int i = 0; i < m_; ++i)
-    if (kind_[z(i)] == RowKind::equality) row_shift_[i] = ybar_[i] + rhs_c[i] / delta_c_;
-  map_->assemble_vectors(blocks_, cs(qp_grad_), cs(row_shift_), cs(dg_), cs(rhs_c), shape_, *qp_);
+  assemble_vectors(rhs_c);  // the system's vectors for the step as computed
   return miss;
+}
+
+// h, b, g of the Newton system for rhs_c, row_shift_ holding the condensed inequality rows' terms;
+// a condensed equality row's term is its multiplier estimate ybar_ plus rhs_c / delta_c.
+void Method::assemble_vectors(const VectorXd& rhs_c) {
+  if (soft_)
+    for (int i = 0; i < m_; ++i)
+      if (kind_[z(i)] == RowKind::equality) row_shift_[i] = ybar_[i] + rhs_c[i] / delta_c_;
+  map_->assemble_vectors(blocks_, cs(qp_grad_), cs(row_shift_), cs(dg_), cs(rhs_c), shape_, *qp_);
 }
 
 // One solve of the factored stage QP with iterative refinement (as Ipopt refines MUMPS's
@@ -640,22 +640,22 @@ bool Method::direction() {
   if (!factor_with_correction()) return false;
   const int solves = n_solves_, inaccurate = n_inaccurate_solves_;
   const double worst = worst_residual_;
-  solve_direction(c_, dx_, ds_, yplus_);
-  // equality_rows: auto — the penalized system only for a hard solve left inaccurate, and its
-  // step instead (the hard one is not counted).
-  if (o_.equality_rows == Settings::Rows::automatic && !soft_ && last_residual_ > 1e-8 &&
-      factor_augmented()) {
-    const double hard_residual = last_residual_;
+  auto solve_again = [&]() {  // the summary counts only the step taken
     n_solves_ = solves;
     n_inaccurate_solves_ = inaccurate;
     worst_residual_ = worst;
     solve_direction(c_, dx_, ds_, yplus_);
+  };
+  solve_direction(c_, dx_, ds_, yplus_);
+  // equality_rows: auto — the penalized system only for a hard solve left inaccurate, and its
+  // step instead if it is more accurate.
+  if (o_.equality_rows == Settings::Rows::automatic && !soft_ && last_residual_ > 1e-8 &&
+      factor_augmented()) {
+    const double hard_residual = last_residual_;
+    solve_again();
     if (!(last_residual_ < hard_residual)) {  // back to the hard step
       use_hard_rows();
-      n_solves_ = solves;
-      n_inaccurate_solves_ = inaccurate;
-      worst_residual_ = worst;
-      solve_direction(c_, dx_, ds_, yplus_);
+      solve_again();
     }
   }
   dual_steps(dx_, ds_, dzl_, dzu_, dvl_, dvu_);
@@ -817,6 +817,14 @@ void Method::restore_point(const SavedPoint& a) {
   g_ = a.g, c_ = a.c, f_ = a.f;
 }
 
+nlp::Result Method::finish_at_acceptable_point(const std::string& why) {
+  say(why + ": back to the acceptable point of iteration " +
+      std::to_string(acceptable_point_.iter) + ".\n");
+  restore_point(acceptable_point_);
+  if (!eval_derivatives()) return finish("Invalid_Number_Detected", false, false);
+  return finish("Solved_To_Acceptable_Level", true, true);
+}
+
 // The barrier problem's primal-dual error at the current iterate and its derivatives: the 1-norms
 // of the dual infeasibility, the rows and the complementarity (x_j - l_j) z_j - mu, over their
 // number of entries (Ipopt's primal_dual_system_error).
@@ -872,6 +880,7 @@ bool Method::soft_restoration_step(bool& original) {
   if (eval_derivatives() &&
       primal_dual_error(mu_) <= o_.soft_resto_pderror_reduction_factor * before) {
     alpha_char_ = 's';
+    derivatives_current_ = true;  // at the new iterate: the next iteration need not evaluate
     return true;
   }
   restore_point(keep);
@@ -1260,7 +1269,8 @@ nlp::Result Method::run(const nlp::Point* warm) {
   tau_ = std::max(o_.tau_min, 1 - mu_);
   print_header();
   for (iter_ = 0;; ++iter_) {
-    if (iter_ > 0 && !eval_derivatives()) return finish("Invalid_Number_Detected", false, false);
+    if (iter_ > 0 && !std::exchange(derivatives_current_, false) && !eval_derivatives())
+      return finish("Invalid_Number_Detected", false, false);
     Errors e = errors(mu_);
     print_iteration(' ');
     if (cb_ && !cb_(iter_, f_, e.viol_u, e.dual))
@@ -1281,7 +1291,6 @@ nlp::Result Method::run(const nlp::Point* warm) {
     } else {
       acceptable_count_ = 0;
     }
-    const double primal_now = e.primal;
     if (iter_ >= o_.max_iter) return finish("Maximum_Iterations_Exceeded", false, false);
     if (time_up()) return finish("Maximum_CpuTime_Exceeded", false, false);
     // Monotone barrier update (Fiacco-McCormick), possibly several times.
@@ -1352,18 +1361,14 @@ nlp::Result Method::run(const nlp::Point* warm) {
           say("Restoration phase called at an acceptable point: the solve ends there.\n");
           return finish("Solved_To_Acceptable_Level", true, true);
         }
-        if (primal_now <= 1e-2 * o_.tol) {
+        const double violation = c_.lpNorm<Eigen::Infinity>();  // scaled, as errors()
+        if (violation <= 1e-2 * o_.tol) {
           if (acceptable_point_.iter < 0) {
             say("Restoration phase called at an almost feasible point (violation " +
-                std::to_string(primal_now) + "), and no acceptable point to go back to.\n");
+                std::to_string(violation) + "), and no acceptable point to go back to.\n");
             return finish("Restoration_Failed", false, false);
           }
-          say("Restoration phase called at an almost feasible point: back to the acceptable "
-              "point of iteration " +
-              std::to_string(acceptable_point_.iter) + ".\n");
-          restore_point(acceptable_point_);
-          if (!eval_derivatives()) return finish("Invalid_Number_Detected", false, false);
-          return finish("Solved_To_Acceptable_Level", true, true);
+          return finish_at_acceptable_point("Restoration phase called at an almost feasible point");
         }
       }
       switch (restoration()) {
@@ -1372,13 +1377,8 @@ nlp::Result Method::run(const nlp::Point* warm) {
         case Resto::infeasible:
           return finish("Infeasible_Problem_Detected", false, false);
         case Resto::failed:
-          if (acceptable_point_.iter >= 0) {  // Ipopt: back to the last acceptable iterate
-            say("Restoration phase failed: back to the acceptable point of iteration " +
-                std::to_string(acceptable_point_.iter) + ".\n");
-            restore_point(acceptable_point_);
-            if (!eval_derivatives()) return finish("Invalid_Number_Detected", false, false);
-            return finish("Solved_To_Acceptable_Level", true, true);
-          }
+          if (acceptable_point_.iter >= 0)  // Ipopt: back to the last acceptable iterate
+            return finish_at_acceptable_point("Restoration phase failed");
           return finish("Restoration_Failed", false, false);
         case Resto::stopped:
           return finish("User_Requested_Stop", false, false);

@@ -99,6 +99,7 @@ class Method {
   double primal_dual_error(double mu) const;
   struct SavedPoint;
   void restore_point(const SavedPoint& p);
+  nlp::Result finish_at_acceptable_point(const std::string& why);
   bool backtrack(double alpha_max, double alpha_du, bool skip_first);
   // ---- feasibility restoration (restoration.cpp) ----
   enum class Resto { done, infeasible, failed, stopped, max_iter };
@@ -107,6 +108,7 @@ class Method {
                                const VectorXd& zu0, const VectorXd& vl0, const VectorXd& vu0,
                                double mu0);
   void select_qp(Shape shape);
+  void assemble_vectors(const VectorXd& rhs_c);         // the Newton system's h, b, g
   double solve_refined();                               // the relative KKT residual left
   double augmented_multipliers(const VectorXd& rhs_c);  // equality_rows: augmented
   void accept_step(double alpha_pr, double alpha_du, const VectorXd& dx, const VectorXd& ds,
@@ -205,8 +207,9 @@ class Method {
     double f = 0;
     int iter = -1;  // -1: none yet
   };
-  SavedPoint acceptable_point_;  // the last acceptable iterate
-  bool in_soft_resto_ = false;   // in Ipopt's soft restoration phase
+  SavedPoint acceptable_point_;       // the last acceptable iterate
+  bool in_soft_resto_ = false;        // in Ipopt's soft restoration phase
+  bool derivatives_current_ = false;  // eval_derivatives() already ran at this iterate
   int soft_resto_count_ = 0;
   std::vector<double> fixed_mult_;
   std::string regularization_notes_;
