@@ -167,16 +167,18 @@ TEST_CASE("riccati solver: augmented rows solve the climb's first Newton system 
   const nlp::OptionMap one{{"max_iter", 1L}, {"print_level", 0L}};
   ipopt::IpoptSolver ipopt(one);
   riccati::InteriorPoint hard(one);
-  nlp::OptionMap o = one;
-  o["equality_rows"] = GENERATE(std::string("augmented"), std::string("auto"));
-  INFO("equality_rows: " << std::get<std::string>(o["equality_rows"]));
-  riccati::InteriorPoint aug(o);
-  const std::vector<double> xi = first_iterate(ipopt), xh = first_iterate(hard),
-                            xa = first_iterate(aug);
-  const double d_hard = max_diff(xh, xi), d_aug = max_diff(xa, xi);
-  INFO("first iterate's distance to Ipopt's: hard " << d_hard << ", augmented " << d_aug);
-  CHECK(d_aug <= 2e-3);
-  CHECK(d_aug <= 0.2 * d_hard);
+  const std::vector<double> xi = first_iterate(ipopt), xh = first_iterate(hard);
+  const double d_hard = max_diff(xh, xi);
+  for (const char* mode : {"augmented", "auto"}) {
+    nlp::OptionMap o = one;
+    o["equality_rows"] = std::string(mode);
+    riccati::InteriorPoint aug(o);
+    const double d_aug = max_diff(first_iterate(aug), xi);
+    INFO("equality_rows: " << mode << "; first iterate's distance to Ipopt's: hard " << d_hard
+                           << ", augmented " << d_aug);
+    CHECK(d_aug <= 2e-3);
+    CHECK(d_aug <= 0.2 * d_hard);
+  }
 }
 
 TEST_CASE("riccati solver: a tolerance it cannot reach ends at an acceptable point, as Ipopt's",
