@@ -17,6 +17,27 @@
 namespace belay::app {
 
 namespace {
+// One line per fitted guess (run/guess_fit.hpp), and the same as JSON for result.json.
+nlohmann::json report_guess_fits(const std::vector<run::GuessFit>& fits) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const run::GuessFit& f : fits) {
+    const nlp::ControlFitReport& r = f.report;
+    std::cout << fmt::format(
+        "belay: guess controls fitted{} on {} stages ({} iterations): largest row miss {:.3g} -> "
+        "{:.3g}, sum of squares {:.3g} -> {:.3g}\n",
+        f.phase.empty() ? "" : " (phase " + f.phase + ")", r.stages, r.iterations,
+        r.max_miss_before, r.max_miss_after, r.sum_squares_before, r.sum_squares_after);
+    out.push_back({{"phase", f.phase},
+                   {"stages", r.stages},
+                   {"iterations", r.iterations},
+                   {"max_miss_before", r.max_miss_before},
+                   {"max_miss_after", r.max_miss_after},
+                   {"sum_squares_before", r.sum_squares_before},
+                   {"sum_squares_after", r.sum_squares_after}});
+  }
+  return out;
+}
+
 struct SolveArgs {
   std::string file;
   std::vector<std::string> sets;
@@ -114,7 +135,9 @@ Command add_solve(CLI::App& app) {
           c.problem->set_guess(run::guess_from_result(*previous, *c.problem));
           c.problem->validate();
         }
-        auto cd = run::transcribe(c);
+        std::vector<run::GuessFit> cfits;
+        auto cd = run::transcribe(c, &cfits);
+        report_guess_fits(cfits);
         const nlp::Result cr = c.solver->solve(cd->nlp());
         const std::string dir = a->out + "/continuation_" + std::to_string(i);
         run::SolveInfo ci;
@@ -141,7 +164,9 @@ Command add_solve(CLI::App& app) {
       continuation_time =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - coarse_start).count();
     }
-    auto disc = run::transcribe(s);
+    std::vector<run::GuessFit> fits;
+    auto disc = run::transcribe(s, &fits);
+    const nlohmann::json guess_fits = report_guess_fits(fits);
     auto& nlp = disc->nlp();
     if (a->threads > 1) {
       const int used = nlp.set_threads(a->threads);
@@ -181,6 +206,7 @@ Command add_solve(CLI::App& app) {
     if (!a->guess_from.empty()) info.guess_from = std::filesystem::absolute(a->guess_from).string();
     if (!coarse_file.empty()) info.guess_from = std::filesystem::absolute(coarse_file).string();
     info.continuation = continuation;
+    if (!fits.empty()) info.guess_fit = guess_fits;
     if (warm) {
       info.warm_start = std::filesystem::absolute(a->warm).string();
       info.warm_duals = a->warm_duals;

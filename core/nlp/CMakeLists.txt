@@ -12,4 +12,5 @@ belay_add_library(nlp
     src/fingerprint.cpp
     src/options.cpp
     src/option_table.cpp
+    src/control_fit.cpp
   PUBLIC_DEPS belay::sym belay::config)

@@ -31,6 +31,7 @@
 #include "belay/ocp/term.hpp"
 #include "belay/plugin/registry.hpp"
 #include "belay/rbd/model.hpp"
+#include "belay/run/phases.hpp"
 #include "belay/run/replay.hpp"
 #include "belay/run/result.hpp"
 #include "belay/run/result_file.hpp"
@@ -135,7 +136,7 @@ struct State {
   ocp::Discretization& discretization() {  // with the mutex held
     if (!disc) {
       const auto start = Clock::now();
-      disc = setup.transcription->transcribe(*setup.problem, setup.integrator);
+      disc = run::transcribe(setup);  // with the config's guess fit (run/guess_fit.hpp), if any
       setup_time += seconds_since(start);
     }
     return *disc;

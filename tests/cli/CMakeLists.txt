@@ -355,3 +355,11 @@ belay_cli_test(riccati-no-soft-restoration 0
   ARGS solve ${PROJECT_SOURCE_DIR}/benchmarks/problems/hanging_chain_n4.yaml --set solver.plugin=riccati
        --set solver.options.tol=1e-15 -o ${CMAKE_CURRENT_BINARY_DIR}/riccati-no-soft-restoration
   MATCH "Restoration phase called at an acceptable point" "Solved_To_Acceptable_Level after 24 iterations")
+
+# guess.fit_controls (examples/rappelling/options/fit_controls.yaml): the short jump's guessed
+# controls fitted to its states before the solve (run/guess_fit.hpp), reported on one line; the
+# guess's free fall misses the base's vertical under-actuation row by 62 kg x 0.01 m/s^2.
+belay_cli_test(solve-fit-controls 0
+  ARGS solve mini_jump_fit.yaml -o ${CMAKE_CURRENT_BINARY_DIR}/solve-fit-controls
+  MATCH "guess controls fitted on 11 stages \\([0-9]+ iterations\\): largest row miss 0.62 -> "
+        "Solve_Succeeded")

@@ -100,6 +100,13 @@ TEST_CASE("warm start from a result: sizes checked, provenance written", "[run][
   CHECK(j["warm_start"]["file"] == "prev.json");
   CHECK(j["warm_start"]["duals"] == true);
   CHECK_FALSE(result.contains("warm_start"));
+  CHECK_FALSE(j.contains("guess_fit"));
+  // A fitted guess (guess.fit_controls) is recorded as given.
+  info.guess_fit = nlohmann::json::array({{{"phase", ""}, {"stages", 20}}});
+  run::write_result(out / "fitted", s, *d, again, info);
+  std::ifstream fs(out / "fitted" / "result.json");
+  const auto jf = nlohmann::json::parse(fs);
+  CHECK(jf["guess_fit"][0]["stages"] == 20);
 
   // Another problem's sizes, a missing or a non-number entry: named.
   run::Setup longer =

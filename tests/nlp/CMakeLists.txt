@@ -8,4 +8,5 @@ belay_add_test(test_nlp
     test_fingerprint.cpp
     test_options.cpp
     test_threads.cpp
+    test_control_fit.cpp
   LIBS belay::nlp)

@@ -346,3 +346,17 @@ TEST_CASE("phases: a two-stage rocket drops its tank at the linkage; its result 
   std::filesystem::remove_all(dir);
 }
 #endif
+
+TEST_CASE("phases: guess.fit_controls fits the phases that ask for it, named", "[phases][guess]") {
+  std::string yaml = two_phases;
+  yaml += "    guess: {fit_controls: true}\n";  // phase b only
+  const run::Setup s = from_text(yaml);
+  CHECK_FALSE(s.phased->phases[0].setup.fit_controls);
+  CHECK(s.phased->phases[1].setup.fit_controls);
+  std::vector<run::GuessFit> fits;
+  auto disc = run::transcribe(s, &fits);
+  REQUIRE(fits.size() == 1);
+  CHECK(fits[0].phase == "b");
+  CHECK(fits[0].report.stages == 3);
+  CHECK(fits[0].report.sum_squares_after <= fits[0].report.sum_squares_before);
+}

@@ -8,6 +8,8 @@
 #include <random>
 
 #include "belay/nlp/stage_structure.hpp"
+#include "belay/run/guess_fit.hpp"
+#include "belay/run/phases.hpp"
 #include "belay/run/setup.hpp"
 
 using namespace belay;
@@ -136,4 +138,116 @@ TEST_CASE("a Lie-group model under collocation is refused at the transcription o
   Loaded l =
       load("examples/rappelling/jump_improved.yaml", {"model.options.integration=lie_group"});
   CHECK(l.disc->nlp().stage_structure() != nullptr);
+}
+
+namespace {
+
+// The largest miss of any row at x, from the flat NLP (the fit computes it from the stage view).
+double flat_max_miss(nlp::Problem& nlp, const std::vector<double>& x) {
+  const int n = nlp.n_var(), m = nlp.n_con();
+  std::vector<double> lb(static_cast<std::size_t>(n)), ub(lb), gl(static_cast<std::size_t>(m)),
+      gu(gl), g(gl);
+  nlp.bounds(lb, ub, gl, gu);
+  REQUIRE(nlp.eval_g(x, g));
+  double worst = 0;
+  for (std::size_t i = 0; i < g.size(); ++i)
+    worst = std::max(worst, std::max(gl[i] - g[i], g[i] - gu[i]));
+  return worst;
+}
+
+std::vector<double> guess_of(nlp::Problem& nlp) {
+  std::vector<double> x(static_cast<std::size_t>(nlp.n_var()));
+  nlp.initial_guess(x);
+  return x;
+}
+
+// The fitted guess against the plain one: which blocks moved (names' prefix -> any entry moved),
+// with dt (the entry after the model's controls in u_k) counted apart.
+struct Moved {
+  bool states = false, controls = false, dt = false, inner = false, parameters = false;
+};
+Moved compare_guesses(const nlp::Problem& nlp, const std::vector<double>& a,
+                      const std::vector<double>& b, int nu_model) {
+  Moved mv;
+  for (const nlp::Block& blk : nlp.variable_blocks())
+    for (int i = 0; i < blk.size; ++i) {
+      const auto j = static_cast<std::size_t>(blk.offset + i);
+      if (a[j] == b[j]) continue;
+      if (blk.name.starts_with("x_")) mv.states = true;
+      if (blk.name.starts_with("u_")) (i < nu_model ? mv.controls : mv.dt) = true;
+      if (blk.name.starts_with("c_")) mv.inner = true;
+      if (blk.name == "p") mv.parameters = true;
+    }
+  return mv;
+}
+
+}  // namespace
+
+TEST_CASE("guess.fit_controls: the rappelling jump's controls fitted, states and dt held",
+          "[guess][rope_biped]") {
+  const std::string file = "examples/rappelling/jump_improved.yaml";
+  Loaded plain = load(file);
+  const std::vector<double> x_plain = guess_of(plain.disc->nlp());
+  run::Setup s = run::load_setup(std::string(BELAY_TEST_SOURCE_DIR) + "/" + file,
+                                 {"guess.fit_controls=true"}, registry());
+  CHECK(s.fit_controls);
+  std::vector<run::GuessFit> fits;
+  auto disc = run::transcribe(s, &fits);
+  REQUIRE(fits.size() == 1);
+  const nlp::ControlFitReport& r = fits[0].report;
+  CHECK(fits[0].phase.empty());
+  CHECK(r.stages == 99);
+  const std::vector<double> x_fit = guess_of(disc->nlp());
+  // The report's misses are the flat NLP's at the two guesses.
+  CHECK(r.max_miss_before == Approx(flat_max_miss(plain.disc->nlp(), x_plain)).epsilon(1e-12));
+  CHECK(r.max_miss_after == Approx(flat_max_miss(disc->nlp(), x_fit)).epsilon(1e-12));
+  // The guess's free fall (a_z = -9.8, no forces) misses the base's vertical under-actuation row
+  // by 62 kg x 0.01 m/s^2 = 0.62 N and each continuity row by 9.8 dt_min; hanging on the rope
+  // with the feet on the wall misses much less (measured 0.049).
+  CHECK(r.max_miss_before == Approx(62 * (9.81 - 9.8)).epsilon(1e-9));
+  CHECK(r.max_miss_after < 0.2 * r.max_miss_before);
+  CHECK(r.sum_squares_after < 0.05 * r.sum_squares_before);
+  const Moved mv = compare_guesses(disc->nlp(), x_plain, x_fit, s.problem->controls().size());
+  CHECK(mv.controls);
+  CHECK_FALSE(mv.states);
+  CHECK_FALSE(mv.dt);
+  CHECK_FALSE(mv.parameters);
+}
+
+TEST_CASE("guess.fit_controls under collocation moves the inner points, not T",
+          "[guess][transcription]") {
+  const std::vector<std::string> sets{
+      "transcription={plugin: direct_collocation, options: {method: radau, degree: 3}}"};
+  const std::string file =
+      std::string(BELAY_TEST_SOURCE_DIR) + "/benchmarks/problems/brachistochrone.yaml";
+  run::Setup plain = run::load_setup(file, sets, registry());
+  auto d0 = run::transcribe(plain);
+  std::vector<std::string> fit_sets = sets;
+  fit_sets.push_back("guess.fit_controls=true");
+  run::Setup s = run::load_setup(file, fit_sets, registry());
+  std::vector<run::GuessFit> fits;
+  auto d1 = run::transcribe(s, &fits);
+  REQUIRE(fits.size() == 1);
+  const std::vector<double> a = guess_of(d0->nlp()), b = guess_of(d1->nlp());
+  const Moved mv = compare_guesses(d1->nlp(), a, b, s.problem->controls().size());
+  CHECK(mv.inner);
+  CHECK_FALSE(mv.states);
+  CHECK_FALSE(mv.parameters);  // the free horizon
+  CHECK(fits[0].report.sum_squares_after < fits[0].report.sum_squares_before);
+  CHECK(fits[0].report.max_miss_after == Approx(flat_max_miss(d1->nlp(), b)).epsilon(1e-12));
+}
+
+TEST_CASE("guess.fit_controls is refused on a problem without stage structure, saying why",
+          "[guess][rope_biped]") {
+  CHECK_THROWS_WITH(
+      run::load_setup(
+          std::string(BELAY_TEST_SOURCE_DIR) + "/examples/rappelling/jump_improved.yaml",
+          {"guess.fit_margin=0.1"}, registry()),
+      Catch::Matchers::Contains("fit_margin") && Catch::Matchers::Contains("needs fit_controls"));
+  run::Setup s = run::load_setup(
+      std::string(BELAY_TEST_SOURCE_DIR) + "/examples/rappelling/jump_improved.yaml",
+      {"guess.fit_controls=true", "horizon.dt_per_action=true"}, registry());
+  CHECK_THROWS_WITH(run::transcribe(s), Catch::Matchers::Contains("guess.fit_controls") &&
+                                            Catch::Matchers::Contains("stage structure") &&
+                                            Catch::Matchers::Contains("dt_per_action"));
 }

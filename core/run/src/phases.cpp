@@ -440,12 +440,23 @@ class VarBlocks {
 
 }  // namespace
 
-PhasedDiscretization::PhasedDiscretization(const PhasedProblem& pp) : start_(pp.start) {
+PhasedDiscretization::PhasedDiscretization(const PhasedProblem& pp, std::vector<GuessFit>* fits)
+    : start_(pp.start) {
   int n_var = 0;
   for (const PhaseSetup& ph : pp.phases) {
     Part part;
     part.name = ph.name;
     part.disc = ph.setup.transcription->transcribe(*ph.setup.problem, ph.setup.integrator);
+    if (ph.setup.fit_controls) {
+      try {
+        nlp::ControlFitOptions fo;
+        fo.margin = ph.setup.fit_margin;
+        GuessFit f{ph.name, fit_guess_controls(*ph.setup.problem, part.disc->nlp(), fo)};
+        if (fits) fits->push_back(std::move(f));
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument("phase '" + ph.name + "': guess.fit_controls: " + e.what());
+      }
+    }
     part.var_offset = n_var;
     part.n_var = part.disc->nlp().n_var();
     part.n_con = part.disc->nlp().n_con();
@@ -574,11 +585,22 @@ ocp::Trajectories PhasedDiscretization::trajectories(std::span<const double> z) 
   return j;
 }
 
-std::unique_ptr<ocp::Discretization> transcribe(const Setup& setup) {
-  if (setup.phased) return std::make_unique<PhasedDiscretization>(*setup.phased);
+std::unique_ptr<ocp::Discretization> transcribe(const Setup& setup, std::vector<GuessFit>* fits) {
+  if (setup.phased) return std::make_unique<PhasedDiscretization>(*setup.phased, fits);
   if (!setup.transcription || !setup.problem)
     throw std::invalid_argument("run::transcribe: the setup has no problem");
-  return setup.transcription->transcribe(*setup.problem, setup.integrator);
+  auto disc = setup.transcription->transcribe(*setup.problem, setup.integrator);
+  if (setup.fit_controls) {
+    try {
+      nlp::ControlFitOptions fo;
+      fo.margin = setup.fit_margin;
+      GuessFit f{"", fit_guess_controls(*setup.problem, disc->nlp(), fo)};
+      if (fits) fits->push_back(std::move(f));
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("guess.fit_controls: ") + e.what());
+    }
+  }
+  return disc;
 }
 
 nlohmann::json phase_summary(const ocp::Discretization& disc) {

@@ -214,6 +214,7 @@ json result_json(const Setup& setup, ocp::Discretization& disc, const nlp::Resul
     j["warm_start"] = {{"file", info.warm_start}, {"duals", info.warm_duals}};
   if (!info.guess_from.empty()) j["guess_from"] = {{"file", info.guess_from}};
   if (!info.continuation.is_null()) j["continuation"] = info.continuation;
+  if (!info.guess_fit.is_null()) j["guess_fit"] = info.guess_fit;
   j["nlp"] = nlp_summary(disc.nlp());
 
   const ocp::Trajectories t = disc.trajectories(result.solution.x);

@@ -60,7 +60,17 @@ Schema problem_schema() {
       Option::real_vector("from").doc("Controls on the first interval"),
       Option::real_vector("to").doc(
           "Controls at the last node: interval k takes the line's value at node k")};
-  Schema guess{Option::map("states", state_guess), Option::map("controls", control_guess)};
+  Schema guess{Option::map("states", state_guess), Option::map("controls", control_guess),
+               Option::boolean("fit_controls")
+                   .default_value(false)
+                   .doc("Fit the guess's controls to its states: per interval, the controls "
+                        "that violate the rows least (run/guess_fit.hpp)"),
+               Option::real("fit_margin")
+                   .default_value(0.0)
+                   .min(0)
+                   .max(0.49)
+                   .doc("fit_controls: aim the inequality rows this fraction of their range "
+                        "inside their bounds")};
   return Schema{Option::map("model", plugin_schema()).required().doc("The model plugin"),
                 Option::map("horizon", horizon).required(),
                 Option::list("schedule", span).doc("Actions over the intervals, in time order"),
@@ -275,6 +285,10 @@ Setup build_setup(config::Node document, plugin::Registry& registry) {
       }
     }
     p.set_guess(guess);
+    s.fit_controls = g.get_or<bool>("fit_controls", false);
+    s.fit_margin = g.get_or<double>("fit_margin", 0.0);
+    if (s.fit_margin > 0 && !s.fit_controls)
+      throw g.error("fit_margin", "needs fit_controls: true");
   }
 
   // Terms.

@@ -44,6 +44,7 @@
 
 #include "belay/nlp/staged.hpp"
 #include "belay/ocp/transcription.hpp"
+#include "belay/run/guess_fit.hpp"
 #include "belay/run/setup.hpp"
 #include "belay/sym/expr.hpp"
 
@@ -99,7 +100,10 @@ class PhasedDiscretization final : public ocp::Discretization {
     int var_offset = 0, n_var = 0, row_offset = 0, n_con = 0;
     std::unique_ptr<ocp::Discretization> disc;
   };
-  PhasedDiscretization(const PhasedProblem& problem);
+  // Each phase whose config asks for it has its guess's controls fitted (run/guess_fit.hpp) and
+  // its report appended to fits, if given.
+  explicit PhasedDiscretization(const PhasedProblem& problem,
+                                std::vector<GuessFit>* fits = nullptr);
 
   nlp::StagedProblem& nlp() override { return *nlp_; }
   // Every phase's trajectories joined in time: the nodes of each phase in turn (a phase's final
@@ -121,8 +125,11 @@ class PhasedDiscretization final : public ocp::Discretization {
   double start_ = 0;
 };
 
-// The discretization of a setup: its transcription's, or for a phased setup the phased one.
-std::unique_ptr<ocp::Discretization> transcribe(const Setup& setup);
+// The discretization of a setup: its transcription's, or for a phased setup the phased one. With
+// guess.fit_controls the NLP's guess has its controls fitted to its states (run/guess_fit.hpp),
+// one report per problem or phase appended to fits if given.
+std::unique_ptr<ocp::Discretization> transcribe(const Setup& setup,
+                                                std::vector<GuessFit>* fits = nullptr);
 
 // Per phase its variables and rows, and the linkage rows ({} for a single-phase setup).
 nlohmann::json phase_summary(const ocp::Discretization& disc);

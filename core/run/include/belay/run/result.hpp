@@ -34,6 +34,7 @@ struct SolveInfo {
   std::string warm_start;  // the result.json the solve started from ("warm_start.file"), or ""
   std::string guess_from;  // the result.json resampled into the guess ("guess_from.file"), or ""
   nlohmann::json continuation;  // the coarse solves before this one ("continuation"), or null
+  nlohmann::json guess_fit;     // the guess's control fits, one per problem or phase, or null
   bool warm_duals = false;      // it started from that result's multipliers too
   // Why the solve was stopped before the backend ended it ("interrupted", "time_limit"; see
   // SolveStop), or "". When set it is the result's "status" (and the backend's word moves to

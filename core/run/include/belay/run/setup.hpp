@@ -16,7 +16,8 @@
 //   schedule:      [{action: D, intervals: 10}, {actions: [D, F], intervals: 10, repeat: 4}]
 //   states:        {q1: {lower: -2, upper: 2, guess: 0}}   # overrides of the model's bounds
 //   controls:      {u: {lower: -20, upper: 20}}            # and guesses
-//   guess:         {states: {from: [...], to: [...]}, controls: {value: [...]}}
+//   guess:         {states: {from: [...], to: [...]}, controls: {value: [...]},
+//                   fit_controls: false, fit_margin: 0}    # run/guess_fit.hpp
 //   terms:         {initial: {plugin: initial_state, options: {...}}, ...}   # or a list
 //   transcription: {plugin: multiple_shooting, options: {}}
 //   integrator:    {plugin: rk4, options: {substeps: 1}}
@@ -57,6 +58,9 @@ struct Setup {
   std::shared_ptr<ocp::Integrator> integrator;  // may be null
   std::shared_ptr<nlp::Solver> solver;          // null if the config has no solver section
   std::vector<PluginUse> plugins;
+  // guess.fit_controls: solves fit the guess's controls to its states first (run/guess_fit.hpp).
+  bool fit_controls = false;
+  double fit_margin = 0;  // guess.fit_margin (nlp::ControlFitOptions::margin)
   // A problem in phases (a config with `phases:`, run/phases.hpp): its phases and linkage; then
   // problem, transcription and integrator are null, and run::transcribe() builds the NLP.
   std::shared_ptr<const PhasedProblem> phased;
