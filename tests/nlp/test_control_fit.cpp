@@ -198,3 +198,35 @@ TEST_CASE("fit_controls: a margin aims the inequality rows inside their bounds",
   o.margin = 0.5;
   CHECK_THROWS_WITH(nlp::fit_controls(mass.nlp, x, mass.movable(), o), Catch::Contains("margin"));
 }
+
+TEST_CASE("fit_controls: a stage whose Jacobian is not finite stays where it is", "[nlp][guess]") {
+  // Three stages x_k, u_k with x_{k+1} = x_k and the row sqrt(u_k) = 1: at u = 0 the row is
+  // finite and its derivative is not, so that stage keeps its guess; the other one fits u = 1.
+  StagedProblem p(5);  // x0 u0 x1 u1 x2
+  const VectorX X = sym::symbols("x", 1), U = sym::symbols("u", 1), XN = sym::symbols("xn", 1);
+  VectorX dyn(1);
+  dyn[0] = X[0] - XN[0];
+  VectorX all(3);
+  all << X[0], U[0], XN[0];
+  const int d = p.add_block("dynamics", all, VectorX(0), nullptr, dyn);
+  VectorX row(1);
+  row[0] = sym::sqrt(U[0]) - 1.0;
+  const int r = p.add_block("root", U, VectorX(0), nullptr, row);
+  for (int k = 0; k < 2; ++k) {
+    p.add_instance(d, {2 * k, 2 * k + 1, 2 * k + 2}, {}, {0}, {0});
+    p.add_instance(r, {2 * k + 1}, {}, {0}, {0});
+    p.set_bounds(2 * k + 1, 0, 10);
+  }
+  p.set_guess(1, 0.0);
+  p.set_guess(3, 0.25);
+  p.declare_stages({{{0, 1}, {1, 1}}, {{2, 1}, {3, 1}}, {{4, 1}, {}}}, {}, true);
+  p.finalize();
+  std::vector<double> x(5);
+  p.initial_guess(x);
+  const std::vector<unsigned char> mv{0, 1, 0, 1, 0};
+  nlp::ControlFitReport rep;
+  REQUIRE_NOTHROW(rep = nlp::fit_controls(p, x, mv));
+  CHECK(x[1] == 0.0);
+  CHECK(x[3] == Approx(1.0).epsilon(1e-10));
+  CHECK(rep.max_miss_after == Approx(1.0));  // the stuck stage's row
+}

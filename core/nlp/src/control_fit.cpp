@@ -145,14 +145,20 @@ ControlFitReport fit_controls(Problem& problem, std::span<double> x,
   Eigen::VectorXd du, rhs;
   for (int it = 0; it < options.max_iterations; ++it) {
     if (std::all_of(fits.begin(), fits.end(), [](const StageFit& f) { return f.done; })) break;
-    // Linearize every stage still moving at the current point.
-    if (!st->eval_values(x, blocks) || !st->eval_jacobians(x, blocks))
+    // Linearize every stage still moving at the current point (its values are finite: it was
+    // accepted; a stage whose Jacobian is not stops where it is).
+    if (!st->eval_values(x, blocks))
       throw std::logic_error("fit_controls: an accepted point is no longer finite");
+    st->eval_jacobians(x, blocks);
     ++report.evaluations;
     for (StageFit& f : fits) {
       if (f.done) continue;
       const StageInfo& s = st->stage(f.stage);
       const StageBlocks& b = blocks[static_cast<std::size_t>(f.stage)];
+      if (!b.dynamics_jacobian.allFinite() || !b.g_jacobian.allFinite()) {
+        f.done = true;
+        continue;
+      }
       stage_misses(s, b, t_lb, t_ub, r);
       const int nd = static_cast<int>(s.dynamics_rows.size());
       const int nc = static_cast<int>(f.cols.size());
