@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <limits>
 #include <random>
 #include <stdexcept>
 
@@ -177,6 +178,18 @@ TEST_CASE("stage structure: values, gradients and Hessians land in their stages"
   CHECK(H(5, 5) == Approx(2.0));
   CHECK(H(1, 5) == Approx(1.0));
   CHECK((H - H.transpose()).norm() == 0.0);
+  // Evaluated again into the same blocks with other weights, every block equals a fresh
+  // evaluation (the entries written before are cleared; the others stay zero).
+  std::vector<double> lambda2(lambda.size());
+  for (std::size_t i = 0; i < lambda2.size(); ++i) lambda2[i] = 0.3 - 0.2 * static_cast<double>(i);
+  REQUIRE(ss->eval_hessians(x, 0.5, lambda2, blocks));
+  auto fresh = ss->make_blocks();
+  REQUIRE(ss->eval_hessians(x, 0.5, lambda2, fresh));
+  for (std::size_t k = 0; k < blocks.size(); ++k) CHECK(blocks[k].hessian == fresh[k].hessian);
+  // A non-finite second derivative is reported.
+  std::vector<double> bad = lambda2;
+  bad[0] = std::numeric_limits<double>::quiet_NaN();
+  CHECK_FALSE(ss->eval_hessians(x, 0.5, bad, blocks));
 }
 
 TEST_CASE("stage structure: what does not fit is refused with a reason", "[nlp][stages]") {

@@ -117,6 +117,32 @@ std::unique_ptr<StagedView> StagedView::place(StagedProblem& p, std::string& why
     v->placed_.push_back(std::move(pl));
   }
   if (v->explicit_) v->check_explicit();
+  // The Hessian's written columns, as runs.
+  std::vector<std::vector<char>> touched(static_cast<std::size_t>(K));
+  for (int k = 0; k < K; ++k)
+    touched[static_cast<std::size_t>(k)].assign(
+        static_cast<std::size_t>(v->stages_[static_cast<std::size_t>(k)].nv()), 0);
+  for (const Placed& pl : v->placed_) {
+    const auto& blk = p.blocks_[static_cast<std::size_t>(
+        p.instances_[static_cast<std::size_t>(pl.instance)].block)];
+    auto& t = touched[static_cast<std::size_t>(pl.stage)];
+    for (std::size_t n = 0; n < blk.hess_row.size(); ++n) {
+      t[static_cast<std::size_t>(pl.col[static_cast<std::size_t>(blk.hess_row[n])])] = 1;
+      t[static_cast<std::size_t>(pl.col[static_cast<std::size_t>(blk.hess_col[n])])] = 1;
+    }
+  }
+  v->hess_runs_.resize(static_cast<std::size_t>(K));
+  for (int k = 0; k < K; ++k) {
+    const auto& t = touched[static_cast<std::size_t>(k)];
+    auto& runs = v->hess_runs_[static_cast<std::size_t>(k)];
+    for (int c = 0; c < static_cast<int>(t.size()); ++c) {
+      if (!t[static_cast<std::size_t>(c)]) continue;
+      if (!runs.empty() && runs.back().end() == c)
+        ++runs.back().size;
+      else
+        runs.push_back({c, 1});
+    }
+  }
   return v;
 }
 
@@ -228,9 +254,16 @@ bool StagedView::eval_hessians(std::span<const double> x, double sigma,
   p_->check_finalized("stage_structure()->eval_hessians");
   check_sizes(blocks);
   if (!p_->has_hessian_) return false;
+  bool ok = true;
+  std::vector<char> stage_ok(stages_.size(), 1);
   p_->parallel(n_stages(), [&](int t, int begin, int end) {
     StagedProblem::Scratch& sc = p_->scratch_[static_cast<std::size_t>(t)];
-    for (int k = begin; k < end; ++k) blocks[static_cast<std::size_t>(k)].hessian.setZero();
+    for (int k = begin; k < end; ++k)
+      for (const Range& a : hess_runs_[static_cast<std::size_t>(k)])
+        for (const Range& c : hess_runs_[static_cast<std::size_t>(k)])
+          blocks[static_cast<std::size_t>(k)]
+              .hessian.block(a.offset, c.offset, a.size, c.size)
+              .setZero();
     for (const Placed& pl : placed_) {
       if (pl.stage < begin || pl.stage >= end) continue;
       const auto& in = p_->instances_[static_cast<std::size_t>(pl.instance)];
@@ -246,9 +279,16 @@ bool StagedView::eval_hessians(std::span<const double> x, double sigma,
         if (blk.hess_row[n] != blk.hess_col[n]) H(c, a) += v[n];
       }
     }
+    for (int k = begin; k < end; ++k)
+      for (const Range& a : hess_runs_[static_cast<std::size_t>(k)])
+        for (const Range& c : hess_runs_[static_cast<std::size_t>(k)])
+          if (!blocks[static_cast<std::size_t>(k)]
+                   .hessian.block(a.offset, c.offset, a.size, c.size)
+                   .allFinite())
+            stage_ok[static_cast<std::size_t>(k)] = 0;
   });
-  return std::all_of(blocks.begin(), blocks.end(),
-                     [](const StageBlocks& b) { return finite(b, false, false, true); });
+  for (char c : stage_ok) ok = ok && c;
+  return ok;
 }
 
 }  // namespace belay::nlp

@@ -47,6 +47,10 @@ class StagedView final : public StageStructure {
 
   StagedProblem* p_;
   std::vector<StageInfo> stages_;
+  // Per stage, the runs of v_k columns that some instance's Hessian entries touch: the Hessian
+  // is zeroed and checked only on these runs' blocks (with explicit dynamics the x_{k+1}
+  // columns, half of a stage block, are never written).
+  std::vector<std::vector<Range>> hess_runs_;
   std::vector<Placed> placed_;
   Range params_;
   bool explicit_ = false;

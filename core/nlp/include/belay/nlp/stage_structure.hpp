@@ -97,7 +97,9 @@ class StageStructure {
   // calcDiff: their Jacobians and the cost gradients at x.
   virtual bool eval_jacobians(std::span<const double> x, std::vector<StageBlocks>& blocks) = 0;
   // The Lagrangian Hessian blocks at x for the cost weight sigma and the multipliers lambda of
-  // all rows (n_con, in the NLP's row order).
+  // all rows (n_con, in the NLP's row order). Entries that no second derivative of the stage can
+  // reach (with explicit dynamics: every entry in x_{k+1}) are left as they are, zero in blocks
+  // from make_blocks(); callers that write into the blocks must keep them zero.
   virtual bool eval_hessians(std::span<const double> x, double sigma,
                              std::span<const double> lambda, std::vector<StageBlocks>& blocks) = 0;
 };
