@@ -140,6 +140,23 @@ TEST_CASE("riccati solver: B4 hanging chain", "[riccati][B4]") {
   compare_with_ipopt("benchmarks/problems/hanging_chain_n4.yaml");
 }
 
+TEST_CASE("riccati solver: a coarser refinement_tol keeps Ipopt's iterates",
+          "[riccati][refinement]") {
+  // Stopping the refinement once a solve is good to 1e-10 (instead of correcting it towards
+  // 1e-15) saves a sweep and a residual per solve; the steps stay accurate enough for the same
+  // path. A minimum larger than the maximum is refused at the solve.
+  const nlp::OptionMap coarse{{"refinement_tol", 1e-10}};
+  compare_with_ipopt("benchmarks/problems/cart_pole_n25.yaml", {}, coarse);
+  compare_with_ipopt("benchmarks/problems/hanging_chain_n4.yaml", {}, coarse);
+  const nlp::OptionMap forced{{"min_refinement_steps", 2L}, {"refinement_tol", 1e-10}};
+  compare_with_ipopt("benchmarks/problems/van_der_pol.yaml", {}, forced);
+  Loaded l = load("benchmarks/problems/van_der_pol.yaml");
+  CHECK_THROWS_WITH(
+      solve_riccati(l.nlp(), {{"min_refinement_steps", 5L}, {"max_refinement_steps", 2L}}),
+      Catch::Contains("min_refinement_steps") &&
+          Catch::Contains("larger than max_refinement_steps (2)"));
+}
+
 TEST_CASE("riccati solver: equality rows as an augmented penalty take Ipopt's iterates",
           "[riccati][augmented]") {
   // equality_rows: augmented condenses the stage rows with the weight 1/delta and iterates their

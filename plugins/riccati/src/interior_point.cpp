@@ -459,7 +459,8 @@ void Method::assemble_vectors(const VectorXd& rhs_c) {
 }
 
 // One solve of the factored stage QP with iterative refinement (as Ipopt refines MUMPS's
-// solves): at least one correction from the KKT residual, more while it keeps falling.
+// solves): corrections from the KKT residual while it is above refinement_tol and keeps
+// falling, at least min_refinement_steps and at most max_refinement_steps of them.
 double Method::solve_refined() {
   kkt_->solve(*qp_, *sol_);
   System& sy = sys(shape_);
@@ -484,8 +485,9 @@ double Method::solve_refined() {
   // its inverse that of a slightly different matrix, and then a correction can make things worse).
   stageqp::kkt_residual_rhs(*qp_, *sol_, rq);
   double res = max_rhs(rq);
-  const double floor = 1e-15 * (1 + max_rhs(*qp_));
-  for (int it = 0; it < 10 && res > floor; ++it) {
+  const double floor = o_.refinement_tol * (1 + max_rhs(*qp_));
+  for (int it = 0; it < o_.max_refinement_steps && (res > floor || it < o_.min_refinement_steps);
+       ++it) {
     kkt_->solve(rq, corr);
     trial_ = *sol_;
     add(trial_.x, corr.x);

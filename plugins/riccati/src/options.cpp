@@ -2,6 +2,7 @@
 // reference) where the meaning is the same, and belay's own for the linear algebra.
 #include <limits>
 
+#include "belay/nlp/options.hpp"
 #include "belay/riccati/solver.hpp"
 #include "settings.hpp"
 
@@ -137,6 +138,18 @@ const nlp::OptionTable& option_table() {
                            "Relative pivot below which a stage row has no rank in the controls"),
           // Pushed back, a fixed final state is eliminated through pivots of order dt^j, and
           // the multipliers lose as many digits (B1 at N = 3200 stalls on that).
+          // Ipopt's meaning: each solve is refined at least min and at most max times, and
+          // stops before that when a correction does not lower the residual by 0.9, or (after
+          // min steps) when the residual relative to the right-hand side is at most
+          // refinement_tol (belay's own measure: Ipopt's residual_ratio_max differs). Ipopt's
+          // min is 1; 0 here, since at refinement_tol 1e-15 only an exact solve is not refined.
+          OptionInfo::integer("min_refinement_steps", 0, 0, 100,
+                              "Iterative refinement steps per solve, at least (Ipopt: 1)"),
+          OptionInfo::integer("max_refinement_steps", 10, 0, 100,
+                              "Iterative refinement steps per solve, at most"),
+          OptionInfo::real("refinement_tol", 1e-15, 0, 1,
+                           "Refinement stops at this relative KKT residual (after "
+                           "min_refinement_steps)"),
           OptionInfo::choice("terminal_rows", {"border", "push"},
                              "border: the last stage's rows get their multipliers from a Schur "
                              "complement beside the recursion; push: pushed back through the "
@@ -238,6 +251,15 @@ Settings read_settings(const nlp::OptionMap& o) {
   s.constr_mult_reset_threshold = real(o, "constr_mult_reset_threshold");
   s.bound_mult_reset_threshold = real(o, "bound_mult_reset_threshold");
   s.kkt_solver = text(o, "kkt_solver");
+  s.min_refinement_steps = integer(o, "min_refinement_steps");
+  s.max_refinement_steps = integer(o, "max_refinement_steps");
+  s.refinement_tol = real(o, "refinement_tol");
+  if (s.min_refinement_steps > s.max_refinement_steps)
+    throw nlp::OptionError("min_refinement_steps", "riccati option 'min_refinement_steps' (" +
+                                                       std::to_string(s.min_refinement_steps) +
+                                                       ") is larger than max_refinement_steps (" +
+                                                       std::to_string(s.max_refinement_steps) +
+                                                       ")");
   s.rank_tol = real(o, "rank_tol");
   s.border_terminal_rows = text(o, "terminal_rows") == "border";
   const std::string rows = text(o, "equality_rows");

@@ -44,6 +44,8 @@ struct Settings {
   // Linear algebra and output.
   std::string kkt_solver;
   double rank_tol;
+  int min_refinement_steps, max_refinement_steps;
+  double refinement_tol;
   bool border_terminal_rows;
   enum class Rows { hard, augmented, automatic } equality_rows;
   double augmented_delta;
