@@ -16,6 +16,12 @@
 namespace belay::nlp {
 namespace {
 
+// v moved into [lo, hi] (std::clamp needs lo <= hi; inconsistent bounds are the solver's to
+// report, not a reason for undefined behaviour here).
+double clip(double v, double lo, double hi) {
+  return std::min(std::max(v, lo), hi);
+}
+
 // How far v lies outside [lo, hi].
 double miss(double v, double lo, double hi) {
   if (v < lo) return v - lo;
@@ -125,7 +131,7 @@ ControlFitReport fit_controls(Problem& problem, std::span<double> x,
   for (const StageFit& f : fits)
     for (int v : f.vars) {
       const auto j = static_cast<std::size_t>(v);
-      x[j] = std::clamp(x[j], x_lb[j], x_ub[j]);
+      x[j] = clip(x[j], x_lb[j], x_ub[j]);
     }
   if (!st->eval_values(x, blocks)) {
     for (int k = 0; k < K; ++k)
@@ -194,7 +200,7 @@ ControlFitReport fit_controls(Problem& problem, std::span<double> x,
       du = H.ldlt().solve(rhs);
       for (int c = 0; c < nc; ++c) {
         const auto j = static_cast<std::size_t>(f.vars[static_cast<std::size_t>(c)]);
-        x[j] = std::clamp(f.saved[c] + du[c], x_lb[j], x_ub[j]);
+        x[j] = clip(f.saved[c] + du[c], x_lb[j], x_ub[j]);
       }
     }
     // The trial point: each stage keeps its step only if its own sum fell.
