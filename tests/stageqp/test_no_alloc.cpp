@@ -1,5 +1,6 @@
-// RiccatiSolver::factor() and solve() do not allocate once the solver is built: global operator
-// new, and malloc itself (Eigen allocates with malloc, not new), are replaced by counting ones.
+// RiccatiSolver::factor() and solve(), and kkt_residual_rhs() (every refinement step), do not
+// allocate once the solver is built: global operator new, and malloc itself (Eigen allocates
+// with malloc, not new), are replaced by counting ones.
 #include <cstdlib>
 #include <new>
 #include <random>
@@ -174,4 +175,12 @@ TEST_CASE("RiccatiSolver::factor and solve do not allocate", "[stageqp][alloc]")
   CHECK(info.inertia == Inertia::correct);
   CHECK(n == 0);
   CHECK(kkt_residual(qp, s) < 1e-8);
+  // The refinement's residual as a right-hand side, into a QP of the same shape; its buffer
+  // grows on the first call of a thread only.
+  StageQp rq = qp;
+  kkt_residual_rhs(qp, s, rq);
+  const long nr = count([&] {
+    for (int rep = 0; rep < 3; ++rep) kkt_residual_rhs(qp, s, rq);
+  });
+  CHECK(nr == 0);
 }

@@ -112,6 +112,16 @@ double kkt_residual(const StageQp& qp, const QpSolution& s) {
   return res;
 }
 
+namespace {
+// A buffer of at least n entries, kept per thread (kkt_residual_rhs runs in every refinement
+// step and must not allocate there).
+Eigen::VectorXd& scratch(Eigen::Index n) {
+  thread_local Eigen::VectorXd buffer;
+  if (buffer.size() < n) buffer.resize(n);
+  return buffer;
+}
+}  // namespace
+
 void kkt_residual_rhs(const StageQp& qp, const QpSolution& s, StageQp& out) {
   const int n = qp.n_stages();
   detail::check_solution("kkt_residual_rhs", qp, s);
@@ -130,16 +140,29 @@ void kkt_residual_rhs(const StageQp& qp, const QpSolution& s, StageQp& out) {
     if (d.nu > 0) o.h.noalias() += st.H.middleCols(d.nx, d.nu) * s.u[i];
     if (np > 0) o.h.noalias() += st.H.rightCols(np) * s.p;
     o.h += st.h;
+    // The sums of two products below are evaluated as Eigen evaluates them in one expression
+    // (each product on its own, then added elementwise in order), but with the second product
+    // in a buffer of this thread's that grows once, instead of a temporary per call.
     if (d.ng > 0) {
       o.h.noalias() += st.G.transpose() * s.nu[i];
-      o.g = st.G.leftCols(d.nx) * s.x[i] + st.G.middleCols(d.nx, d.nu) * s.u[i] + st.g;
+      Eigen::VectorXd& t = scratch(d.ng);
+      o.g.noalias() = st.G.leftCols(d.nx) * s.x[i];
+      t.head(d.ng).noalias() = st.G.middleCols(d.nx, d.nu) * s.u[i];
+      o.g += t.head(d.ng);
+      o.g += st.g;
       if (np > 0) o.g.noalias() += st.G.rightCols(np) * s.p;
     }
     if (k + 1 < n) {
       o.h.head(d.nx).noalias() += st.A.transpose() * s.lambda[i];
       o.h.segment(d.nx, d.nu).noalias() += st.B.transpose() * s.lambda[i];
       if (np > 0) o.h.tail(np).noalias() += st.P.transpose() * s.lambda[i];
-      o.b = st.A * s.x[i] + st.B * s.u[i] + st.b - s.x[i + 1];
+      const auto nb = static_cast<Eigen::Index>(o.b.size());
+      Eigen::VectorXd& t = scratch(nb);
+      o.b.noalias() = st.A * s.x[i];
+      t.head(nb).noalias() = st.B * s.u[i];
+      o.b += t.head(nb);
+      o.b += st.b;
+      o.b -= s.x[i + 1];
       if (np > 0) o.b.noalias() += st.P * s.p;
     }
     if (k > 0) o.h.head(d.nx) -= s.lambda[i - 1];
