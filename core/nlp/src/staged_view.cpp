@@ -9,12 +9,10 @@ namespace belay::nlp {
 
 namespace {
 
-bool finite(const StageBlocks& b, bool values, bool derivatives, bool hessian) {
+bool finite(const StageBlocks& b, bool values, bool derivatives) {
   if (values && !(b.dynamics.allFinite() && b.g.allFinite() && std::isfinite(b.cost))) return false;
-  if (derivatives &&
-      !(b.dynamics_jacobian.allFinite() && b.g_jacobian.allFinite() && b.gradient.allFinite()))
-    return false;
-  return !hessian || b.hessian.allFinite();
+  return !derivatives ||
+         (b.dynamics_jacobian.allFinite() && b.g_jacobian.allFinite() && b.gradient.allFinite());
 }
 
 std::string rows_text(int row0, int ng) {
@@ -213,7 +211,7 @@ bool StagedView::eval_values(std::span<const double> x, std::vector<StageBlocks>
     }
   });
   return std::all_of(blocks.begin(), blocks.end(),
-                     [](const StageBlocks& b) { return finite(b, true, false, false); });
+                     [](const StageBlocks& b) { return finite(b, true, false); });
 }
 
 bool StagedView::eval_jacobians(std::span<const double> x, std::vector<StageBlocks>& blocks) {
@@ -246,7 +244,7 @@ bool StagedView::eval_jacobians(std::span<const double> x, std::vector<StageBloc
     }
   });
   return std::all_of(blocks.begin(), blocks.end(),
-                     [](const StageBlocks& b) { return finite(b, false, true, false); });
+                     [](const StageBlocks& b) { return finite(b, false, true); });
 }
 
 bool StagedView::eval_hessians(std::span<const double> x, double sigma,
@@ -254,16 +252,11 @@ bool StagedView::eval_hessians(std::span<const double> x, double sigma,
   p_->check_finalized("stage_structure()->eval_hessians");
   check_sizes(blocks);
   if (!p_->has_hessian_) return false;
-  bool ok = true;
   std::vector<char> stage_ok(stages_.size(), 1);
   p_->parallel(n_stages(), [&](int t, int begin, int end) {
     StagedProblem::Scratch& sc = p_->scratch_[static_cast<std::size_t>(t)];
     for (int k = begin; k < end; ++k)
-      for (const Range& a : hess_runs_[static_cast<std::size_t>(k)])
-        for (const Range& c : hess_runs_[static_cast<std::size_t>(k)])
-          blocks[static_cast<std::size_t>(k)]
-              .hessian.block(a.offset, c.offset, a.size, c.size)
-              .setZero();
+      for_each_hessian_block(k, blocks, [](auto&& H) { H.setZero(); });
     for (const Placed& pl : placed_) {
       if (pl.stage < begin || pl.stage >= end) continue;
       const auto& in = p_->instances_[static_cast<std::size_t>(pl.instance)];
@@ -280,15 +273,11 @@ bool StagedView::eval_hessians(std::span<const double> x, double sigma,
       }
     }
     for (int k = begin; k < end; ++k)
-      for (const Range& a : hess_runs_[static_cast<std::size_t>(k)])
-        for (const Range& c : hess_runs_[static_cast<std::size_t>(k)])
-          if (!blocks[static_cast<std::size_t>(k)]
-                   .hessian.block(a.offset, c.offset, a.size, c.size)
-                   .allFinite())
-            stage_ok[static_cast<std::size_t>(k)] = 0;
+      for_each_hessian_block(k, blocks, [&](auto&& H) {
+        if (!H.allFinite()) stage_ok[static_cast<std::size_t>(k)] = 0;
+      });
   });
-  for (char c : stage_ok) ok = ok && c;
-  return ok;
+  return std::all_of(stage_ok.begin(), stage_ok.end(), [](char c) { return c != 0; });
 }
 
 }  // namespace belay::nlp

@@ -51,6 +51,14 @@ class StagedView final : public StageStructure {
   // is zeroed and checked only on these runs' blocks (with explicit dynamics the x_{k+1}
   // columns, half of a stage block, are never written).
   std::vector<std::vector<Range>> hess_runs_;
+  // f(block) for every block of stage k's Hessian that those runs span.
+  template <class F>
+  void for_each_hessian_block(int k, std::vector<StageBlocks>& blocks, F&& f) const {
+    const auto& runs = hess_runs_[static_cast<std::size_t>(k)];
+    Eigen::MatrixXd& H = blocks[static_cast<std::size_t>(k)].hessian;
+    for (const Range& a : runs)
+      for (const Range& c : runs) f(H.block(a.offset, c.offset, a.size, c.size));
+  }
   std::vector<Placed> placed_;
   Range params_;
   bool explicit_ = false;

@@ -30,8 +30,6 @@ class Workers {
   Workers(const Workers&) = delete;
   Workers& operator=(const Workers&) = delete;
 
-  int size() const { return n_; }
-
   void run(const std::function<void(int)>& f) {
     {
       std::lock_guard lock(m_);

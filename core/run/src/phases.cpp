@@ -440,6 +440,24 @@ class VarBlocks {
 
 }  // namespace
 
+namespace {
+// guess.fit_controls of one problem (phase "" for a problem without phases), its report appended
+// to fits if given; a refusal names the key and the phase.
+void fit_if_asked(const Setup& setup, nlp::StagedProblem& nlp, const std::string& phase,
+                  std::vector<GuessFit>* fits) {
+  if (!setup.fit_controls) return;
+  try {
+    nlp::ControlFitOptions fo;
+    fo.margin = setup.fit_margin;
+    GuessFit f{phase, fit_guess_controls(*setup.problem, nlp, fo)};
+    if (fits) fits->push_back(std::move(f));
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument((phase.empty() ? "" : "phase '" + phase + "': ") +
+                                "guess.fit_controls: " + e.what());
+  }
+}
+}  // namespace
+
 PhasedDiscretization::PhasedDiscretization(const PhasedProblem& pp, std::vector<GuessFit>* fits)
     : start_(pp.start) {
   int n_var = 0;
@@ -447,16 +465,7 @@ PhasedDiscretization::PhasedDiscretization(const PhasedProblem& pp, std::vector<
     Part part;
     part.name = ph.name;
     part.disc = ph.setup.transcription->transcribe(*ph.setup.problem, ph.setup.integrator);
-    if (ph.setup.fit_controls) {
-      try {
-        nlp::ControlFitOptions fo;
-        fo.margin = ph.setup.fit_margin;
-        GuessFit f{ph.name, fit_guess_controls(*ph.setup.problem, part.disc->nlp(), fo)};
-        if (fits) fits->push_back(std::move(f));
-      } catch (const std::invalid_argument& e) {
-        throw std::invalid_argument("phase '" + ph.name + "': guess.fit_controls: " + e.what());
-      }
-    }
+    fit_if_asked(ph.setup, part.disc->nlp(), ph.name, fits);
     part.var_offset = n_var;
     part.n_var = part.disc->nlp().n_var();
     part.n_con = part.disc->nlp().n_con();
@@ -590,16 +599,7 @@ std::unique_ptr<ocp::Discretization> transcribe(const Setup& setup, std::vector<
   if (!setup.transcription || !setup.problem)
     throw std::invalid_argument("run::transcribe: the setup has no problem");
   auto disc = setup.transcription->transcribe(*setup.problem, setup.integrator);
-  if (setup.fit_controls) {
-    try {
-      nlp::ControlFitOptions fo;
-      fo.margin = setup.fit_margin;
-      GuessFit f{"", fit_guess_controls(*setup.problem, disc->nlp(), fo)};
-      if (fits) fits->push_back(std::move(f));
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(std::string("guess.fit_controls: ") + e.what());
-    }
-  }
+  fit_if_asked(setup, disc->nlp(), "", fits);
   return disc;
 }
 

@@ -814,6 +814,10 @@ void Method::accept_step(double alpha_pr, double alpha_du, const VectorXd& dx, c
   alpha_du_ = alpha_du;
 }
 
+Method::SavedPoint Method::current_point() const {
+  return {x_, s_slk_, y_, zl_, zu_, vl_, vu_, g_, c_, f_, iter_};
+}
+
 void Method::restore_point(const SavedPoint& a) {
   x_ = a.x, s_slk_ = a.s, y_ = a.y, zl_ = a.zl, zu_ = a.zu, vl_ = a.vl, vu_ = a.vu;
   g_ = a.g, c_ = a.c, f_ = a.f;
@@ -877,7 +881,7 @@ bool Method::soft_restoration_step(bool& original) {
     return true;
   }
   const double before = primal_dual_error(mu_);
-  const SavedPoint keep{x_, s_slk_, y_, zl_, zu_, vl_, vu_, g_, c_, f_, iter_};
+  const SavedPoint keep = current_point();
   take_trial(xt, st, ft, gt, ct, alpha, alpha, dx_, ds_, yplus_, dzl_, dzu_, dvl_, dvu_);
   if (eval_derivatives() &&
       primal_dual_error(mu_) <= o_.soft_resto_pderror_reduction_factor * before) {
@@ -931,9 +935,8 @@ bool Method::line_search() {
       shortened_ >= o_.watchdog_shortened_iter_trigger) {
     in_watchdog_ = true;
     watchdog_trials_ = 0;
-    wd_ = {x_,   s_slk_,     y_,       zl_,  zu_,       vl_,      vu_,    g_, c_,
-           dx_,  ds_,        yplus_,   dzl_, dzu_,      dvl_,     dvu_,   f_, mu_,
-           tau_, theta_cur_, phi_cur_, gd_,  alpha_max, alpha_du, filter_};
+    wd_ = {current_point(), dx_,      ds_, yplus_,    dzl_,     dzu_,   dvl_, dvu_, mu_, tau_,
+           theta_cur_,      phi_cur_, gd_, alpha_max, alpha_du, filter_};
   }
   if (in_watchdog_) {
     // The trial point is judged against the watchdog's reference point.
@@ -971,15 +974,7 @@ bool Method::line_search() {
     in_watchdog_ = false;
     current_acceptable_ = false;  // (not tested at that point in this iteration)
     shortened_ = 0;
-    x_ = wd_.x;
-    s_slk_ = wd_.s;
-    y_ = wd_.y;
-    zl_ = wd_.zl;
-    zu_ = wd_.zu;
-    vl_ = wd_.vl;
-    vu_ = wd_.vu;
-    g_ = wd_.g;
-    c_ = wd_.c;
+    restore_point(wd_.point);
     dx_ = wd_.dx;
     ds_ = wd_.ds;
     yplus_ = wd_.yplus;
@@ -987,7 +982,6 @@ bool Method::line_search() {
     dzu_ = wd_.dzu;
     dvl_ = wd_.dvl;
     dvu_ = wd_.dvu;
-    f_ = wd_.f;
     mu_ = wd_.mu;
     tau_ = wd_.tau;
     theta_cur_ = wd_.theta;
@@ -1289,7 +1283,7 @@ nlp::Result Method::run(const nlp::Point* warm) {
         return finish("Solved_To_Acceptable_Level", true, true);
       // Ipopt's backup: the last acceptable iterate, for a restoration phase called later at an
       // almost feasible point.
-      acceptable_point_ = {x_, s_slk_, y_, zl_, zu_, vl_, vu_, g_, c_, f_, iter_};
+      acceptable_point_ = current_point();
     } else {
       acceptable_count_ = 0;
     }

@@ -98,6 +98,7 @@ class Method {
   bool soft_restoration_step(bool& original);
   double primal_dual_error(double mu) const;
   struct SavedPoint;
+  SavedPoint current_point() const;
   void restore_point(const SavedPoint& p);
   nlp::Result finish_at_acceptable_point(const std::string& why);
   bool backtrack(double alpha_max, double alpha_du, bool skip_first);
@@ -191,22 +192,24 @@ class Method {
   char alpha_char_ = ' ';
   bool tiny_step_ = false;
   int iter_ = 0;
-  // Watchdog (Ipopt's): shortened steps in a row, and the point where it started.
+  struct SavedPoint {  // an iterate, without its derivatives
+    VectorXd x, s, y, zl, zu, vl, vu, g, c;
+    double f = 0;
+    int iter = -1;  // -1: none yet
+  };
+  // Watchdog (Ipopt's): shortened steps in a row, and the point where it started with its
+  // direction and line-search state.
   struct Snapshot {
-    VectorXd x, s, y, zl, zu, vl, vu, g, c, dx, ds, yplus, dzl, dzu, dvl, dvu;
-    double f = 0, mu = 0, tau = 0, theta = 0, phi = 0, gd = 0, alpha_max = 0, alpha_du = 0;
+    SavedPoint point;
+    VectorXd dx, ds, yplus, dzl, dzu, dvl, dvu;
+    double mu = 0, tau = 0, theta = 0, phi = 0, gd = 0, alpha_max = 0, alpha_du = 0;
     std::vector<std::pair<double, double>> filter;
   };
   int shortened_ = 0, watchdog_trials_ = 0;
   bool in_watchdog_ = false;
   Snapshot wd_;
   int acceptable_count_ = 0;
-  bool current_acceptable_ = false;  // the iterate passed the acceptable tests this iteration
-  struct SavedPoint {                // an iterate, without its derivatives
-    VectorXd x, s, y, zl, zu, vl, vu, g, c;
-    double f = 0;
-    int iter = -1;  // -1: none yet
-  };
+  bool current_acceptable_ = false;   // the iterate passed the acceptable tests this iteration
   SavedPoint acceptable_point_;       // the last acceptable iterate
   bool in_soft_resto_ = false;        // in Ipopt's soft restoration phase
   bool derivatives_current_ = false;  // eval_derivatives() already ran at this iterate
