@@ -29,11 +29,9 @@ double miss(double v, double lo, double hi) {
   return 0.0;
 }
 
-// One stage's least-squares problem: its rows (dynamics first, then stage rows) with their
-// bounds, and the columns of v_k that may move.
+// One stage's least-squares problem: the columns of v_k that may move and the LM state.
 struct StageFit {
   int stage = 0;
-  std::vector<int> rows;  // global rows
   std::vector<int> cols;  // columns of v_k (inside u_k) that move
   std::vector<int> vars;  // their global variables
   double lambda = 1e-6;   // LM damping, relative to the largest diagonal of J^T J
@@ -127,19 +125,27 @@ ControlFitReport fit_controls(Problem& problem, std::span<double> x,
     }
   };
 
+  // The rows' values at x into blocks; true if all are finite (a non-finite cost does not
+  // matter to the fit, although eval_values reports it).
+  auto eval_rows = [&] {
+    st->eval_values(x, blocks);
+    ++report.evaluations;
+    return std::all_of(blocks.begin(), blocks.end(),
+                       [](const StageBlocks& b) { return finite(b); });
+  };
+
   // The boxes first: a guess outside them is clipped, as every solver would.
   for (const StageFit& f : fits)
     for (int v : f.vars) {
       const auto j = static_cast<std::size_t>(v);
       x[j] = clip(x[j], x_lb[j], x_ub[j]);
     }
-  if (!st->eval_values(x, blocks)) {
+  if (!eval_rows()) {
     for (int k = 0; k < K; ++k)
       if (!finite(blocks[static_cast<std::size_t>(k)]))
         throw std::invalid_argument("fit_controls: the guess gives a non-finite row at stage " +
                                     std::to_string(k));
   }
-  ++report.evaluations;
   totals(report.max_miss_before, report.sum_squares_before);
   for (StageFit& f : fits) {
     stage_misses(st->stage(f.stage), blocks[static_cast<std::size_t>(f.stage)], t_lb, t_ub, r);
@@ -149,11 +155,12 @@ ControlFitReport fit_controls(Problem& problem, std::span<double> x,
 
   Eigen::MatrixXd J, H;
   Eigen::VectorXd du, rhs;
+  bool values_current = true;  // blocks hold the values at x (not a rejected trial's)
   for (int it = 0; it < options.max_iterations; ++it) {
     if (std::all_of(fits.begin(), fits.end(), [](const StageFit& f) { return f.done; })) break;
     // Linearize every stage still moving at the current point (its values are finite: it was
     // accepted; a stage whose Jacobian is not stops where it is).
-    if (!st->eval_values(x, blocks))
+    if (!values_current && !eval_rows())
       throw std::logic_error("fit_controls: an accepted point is no longer finite");
     st->eval_jacobians(x, blocks);
     ++report.evaluations;
@@ -204,8 +211,8 @@ ControlFitReport fit_controls(Problem& problem, std::span<double> x,
       }
     }
     // The trial point: each stage keeps its step only if its own sum fell.
-    st->eval_values(x, blocks);
-    ++report.evaluations;
+    eval_rows();  // a stage with a non-finite row rejects its step below
+    values_current = true;
     for (StageFit& f : fits) {
       if (f.done) continue;
       ++f.iterations;
@@ -220,6 +227,7 @@ ControlFitReport fit_controls(Problem& problem, std::span<double> x,
         f.sum = sum;
         f.lambda = std::max(f.lambda / 10, 1e-12);
       } else {
+        values_current = false;
         for (std::size_t c = 0; c < f.vars.size(); ++c)
           x[static_cast<std::size_t>(f.vars[c])] = f.saved[static_cast<Eigen::Index>(c)];
         f.lambda *= 10;
@@ -228,9 +236,8 @@ ControlFitReport fit_controls(Problem& problem, std::span<double> x,
     }
   }
   for (const StageFit& f : fits) report.iterations = std::max(report.iterations, f.iterations);
-  if (!st->eval_values(x, blocks))
+  if (!values_current && !eval_rows())
     throw std::logic_error("fit_controls: the fitted point is not finite");
-  ++report.evaluations;
   totals(report.max_miss_after, report.sum_squares_after);
   return report;
 }
