@@ -137,10 +137,11 @@ Command add_solve(CLI::App& app) {
         }
         std::vector<run::GuessFit> cfits;
         auto cd = run::transcribe(c, &cfits);
-        report_guess_fits(cfits);
+        const nlohmann::json coarse_fits = report_guess_fits(cfits);
         const nlp::Result cr = c.solver->solve(cd->nlp());
         const std::string dir = a->out + "/continuation_" + std::to_string(i);
         run::SolveInfo ci;
+        if (!cfits.empty()) ci.guess_fit = coarse_fits;
         if (previous) ci.guess_from = std::filesystem::absolute(coarse_file).string();
         run::write_result(dir, c, *cd, cr, ci);
         std::cout << fmt::format(
