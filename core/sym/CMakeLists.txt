@@ -16,3 +16,7 @@ belay_add_library(sym
 # Eigen objects (VectorX of Expr, ...) cross this library's boundary: pin the
 # alignment so that code built with other -march flags allocates and frees alike.
 target_compile_definitions(belay_sym PUBLIC EIGEN_MAX_ALIGN_BYTES=16)
+# The interpreter rounds a fused product-and-sum as the two operations (compiler.hpp), as the
+# native code does (Function::jit builds with -ffp-contract=off): with -march=native GCC would
+# otherwise contract it into an FMA, and the two would part in the last bit.
+set_source_files_properties(src/compiler.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

@@ -12,4 +12,4 @@ belay_add_test(sym_errors SOURCES test_errors.cpp LIBS belay::sym)
 belay_add_test(sym_threads SOURCES test_threads.cpp LIBS belay::sym Threads::Threads)
 
 belay_add_test(sym_parse SOURCES test_parse.cpp test_parse_limits.cpp LIBS belay::sym)
-belay_add_test(sym_jit SOURCES test_jit.cpp LIBS belay::sym)
+belay_add_test(sym_jit SOURCES test_jit.cpp LIBS belay::sym Threads::Threads)

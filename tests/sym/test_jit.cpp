@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <random>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "belay/sym/function.hpp"
@@ -115,4 +116,39 @@ TEST_CASE("jit: a compiler that fails is reported, not a crash", "[jit]") {
   Expr a = Expr::symbol("a");
   const Function f("jit_fail", {{"a", a}}, {{"o", sin(a)}});
   CHECK_THROWS_AS(f.jit(opt), std::runtime_error);
+}
+
+TEST_CASE("jit: threads of one process compiling the same program into one cache", "[jit]") {
+  // They build under distinct temporary names, so none removes another's source or object.
+  TempDir dir;
+  Function::JitOptions opt;
+  opt.cache_dir = dir.path.string();
+  const Function f = all_ops_function();
+  std::vector<Function> native(4);
+  std::vector<std::string> errors(native.size());
+  std::vector<std::thread> threads;
+  for (std::size_t i = 0; i < native.size(); ++i)
+    threads.emplace_back([&, i] {
+      try {
+        native[i] = f.jit(opt);
+      } catch (const std::exception& e) {
+        errors[i] = e.what();
+      }
+    });
+  for (std::thread& t : threads) t.join();
+  std::mt19937 rng(11);
+  const Vec x = random_vec(rng, 4);
+  for (std::size_t i = 0; i < native.size(); ++i) {
+    INFO("thread " << i << ": " << errors[i]);
+    REQUIRE(errors[i].empty());
+    CHECK(native[i].is_native());
+    CHECK(same_bits(native[i]({x}), f({x})));
+  }
+  // One object in the cache, no leftovers of the builds.
+  int files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir.path)) {
+    ++files;
+    CHECK(e.path().extension() == ".so");
+  }
+  CHECK(files == 1);
 }

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <atomic>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -220,8 +221,11 @@ Function Function::jit(const JitOptions& options) const {
                              dir.string() + ": " + ec.message());
   const std::filesystem::path so = dir / (std::string("fn_") + hex + ".so");
   if (!std::filesystem::exists(so)) {
-    // Build under unique names, then rename: concurrent processes never see a partial object.
-    const std::string tag = std::to_string(::getpid()) + "_" + hex;
+    // Build under unique names, then rename: concurrent processes (and threads of one, which may
+    // compile the same source at once) never see a partial object.
+    static std::atomic<unsigned> build_count{0};
+    const std::string tag =
+        std::to_string(::getpid()) + "_" + std::to_string(build_count++) + "_" + hex;
     const std::filesystem::path c = dir / ("src_" + tag + ".c"), tmp = dir / ("tmp_" + tag + ".so");
     {
       std::ofstream out(c);
