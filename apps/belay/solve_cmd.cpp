@@ -49,6 +49,8 @@ struct SolveArgs {
   bool warm_duals = false;
   double time_limit = 0;  // s of wall time for the solve; 0: none
   int threads = 1;        // for the NLP's evaluations
+  bool jit = false;       // the NLP's block functions as native code
+  sym::Function::JitOptions jit_options;
 };
 }  // namespace
 
@@ -88,6 +90,16 @@ Command add_solve(CLI::App& app) {
                   "Evaluate the NLP's functions and derivatives on N threads (the same results "
                   "as on one; the solver's own linear algebra is not threaded)")
       ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+  cmd->add_flag("--jit", a->jit,
+                "Evaluate the NLP's block functions as native code: C built by the system "
+                "compiler once and cached ($BELAY_JIT_CACHE, else ~/.cache/belay/jit). With the "
+                "default flags the values are the interpreter's to the last bit, so the "
+                "iterates are the same, only faster");
+  cmd->add_option("--jit-compiler", a->jit_options.compiler, "With --jit: the C compiler")
+      ->capture_default_str();
+  cmd->add_option("--jit-flags", a->jit_options.flags,
+                  "With --jit: its optimization flags (-ffp-contract=off is always added)")
       ->capture_default_str();
   cmd->footer(
       "Exit codes: 0 converged, 1 failed (result.json marked failed), 2 bad input (nothing "
@@ -169,6 +181,12 @@ Command add_solve(CLI::App& app) {
     auto disc = run::transcribe(s, &fits);
     const nlohmann::json guess_fits = report_guess_fits(fits);
     auto& nlp = disc->nlp();
+    if (a->jit) {
+      const auto r = nlp.compile_native(a->jit_options);
+      std::cout << fmt::format(
+          "belay: native code for {} block functions ({} instructions), {:.3f} s\n", r.functions,
+          r.instructions, r.seconds);
+    }
     if (a->threads > 1) {
       const int used = nlp.set_threads(a->threads);
       std::cout << fmt::format("belay: evaluations on {} thread{}\n", used, used > 1 ? "s" : "");

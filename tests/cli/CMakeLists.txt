@@ -336,6 +336,18 @@ belay_cli_test(solve-threads 0
   ARGS solve ${PROJECT_SOURCE_DIR}/benchmarks/problems/brachistochrone.yaml --set solver.plugin=riccati
        --threads 2 -o ${CMAKE_CURRENT_BINARY_DIR}/solve-threads
   MATCH "evaluations on 2 threads" "Solve_Succeeded after 11 iterations, objective 1.8017475")
+# --jit: the NLP's block functions as native code (cached in the build tree), bitwise the
+# interpreter's values, so the same iterations and objective; a compiler that fails is named.
+belay_cli_test(solve-jit 0
+  ARGS solve ${PROJECT_SOURCE_DIR}/benchmarks/problems/brachistochrone.yaml --set solver.plugin=riccati
+       --jit --threads 2 -o ${CMAKE_CURRENT_BINARY_DIR}/solve-jit
+  MATCH "native code for [0-9]+ block functions" "Solve_Succeeded after 11 iterations, objective 1.8017475")
+belay_cli_test(solve-jit-compiler 2
+  ARGS solve ${PROJECT_SOURCE_DIR}/benchmarks/problems/brachistochrone.yaml --jit
+       --jit-compiler /nonexistent/belay-no-such-cc -o ${CMAKE_CURRENT_BINARY_DIR}/solve-jit-compiler
+  MATCH "native code for block '" "belay-no-such-cc")
+set_property(TEST cli:solve-jit cli:solve-jit-compiler APPEND PROPERTY ENVIRONMENT
+  "BELAY_JIT_CACHE=${CMAKE_CURRENT_BINARY_DIR}/jit-cache")
 belay_cli_test(solve-threads-range 2
   ARGS solve ${PROJECT_SOURCE_DIR}/benchmarks/problems/brachistochrone.yaml --threads 0
        -o ${CMAKE_CURRENT_BINARY_DIR}/solve-threads-range

@@ -1,8 +1,13 @@
-// StagedProblem::set_threads: evaluations spread over threads give bitwise the results of one
-// thread, on the flat NLP and on the stage view, and switching back and forth is allowed.
+// StagedProblem::set_threads and compile_native: evaluations spread over threads, and evaluations
+// by native code, give bitwise the results of one thread of the interpreter, on the flat NLP and
+// on the stage view.
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
+
+#include <filesystem>
 #include <random>
+#include <string>
 #include <tuple>
 
 #include "belay/nlp/stage_structure.hpp"
@@ -110,6 +115,15 @@ void require_identical(const Values& a, const Values& b) {
   }
 }
 
+struct TempDir {
+  std::filesystem::path path = std::filesystem::temp_directory_path() /
+                               ("belay-test-nlp-native-" + std::to_string(::getpid()));
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+};
+
 }  // namespace
 
 TEST_CASE("StagedProblem: evaluations on several threads equal one thread's, bitwise",
@@ -143,4 +157,86 @@ TEST_CASE("StagedProblem: evaluations on several threads equal one thread's, bit
 TEST_CASE("StagedProblem: set_threads needs a finalized problem", "[nlp][threads]") {
   StagedProblem p(2);
   CHECK_THROWS_WITH(p.set_threads(2), Catch::Contains("set_threads"));
+}
+
+TEST_CASE("StagedProblem::compile_native: native block functions give the interpreter's bits",
+          "[nlp][jit]") {
+  TempDir dir;
+  sym::Function::JitOptions opt;
+  opt.cache_dir = dir.path.string();
+  Pendulum pend(21);
+  StagedProblem& p = pend.nlp;
+  const auto x = random_vector(static_cast<std::size_t>(p.n_var()), 15);
+  const auto lambda = random_vector(static_cast<std::size_t>(p.n_con()), 16);
+  const Values interpreted = evaluate(p, x, lambda);
+  CHECK_FALSE(p.is_native());
+  const auto report = p.compile_native(opt, 3);
+  CHECK(p.is_native());
+  // dynamics: rows, Jacobian, Hessian; path: cost, gradient, rows, Jacobian, Hessian; final: 3.
+  CHECK(report.functions == 11);
+  CHECK(report.instructions > 50);
+  CHECK(report.seconds >= 0);
+  require_identical(evaluate(p, x, lambda), interpreted);
+  REQUIRE(p.set_threads(3) == 3);
+  require_identical(evaluate(p, x, lambda), interpreted);
+  // Nothing is left to compile a second time.
+  CHECK(p.compile_native(opt).functions == 0);
+}
+
+TEST_CASE("StagedProblem::compile_native: a Function block is compiled once, cost and rows alike",
+          "[nlp][jit]") {
+  TempDir dir;
+  sym::Function::JitOptions opt;
+  opt.cache_dir = dir.path.string();
+  const VectorX z = sym::symbols("z", 2), q = sym::symbols("q", 1);
+  VectorX rows(1);
+  rows[0] = sym::sin(z[0]) * z[1] - q[0];
+  VectorX cost(1);
+  cost[0] = z[0] * z[0] * sym::cos(z[1]);
+  const sym::Function f("block", {{"z", z}, {"p", q}}, {{"cost", cost}, {"g", rows}});
+  StagedProblem p(3);
+  const int b = p.add_block("fn", f);
+  p.add_instance(b, {0, 1}, {0.5}, {0}, {0});
+  p.add_instance(b, {1, 2}, {-0.25}, {-1}, {1});
+  p.finalize();
+  const auto x = random_vector(3, 21);
+  const std::vector<double> lambda{0.3, -1.7};
+  auto values = [&] {
+    std::vector<double> out(1 + 3 + 2 + 4 + static_cast<std::size_t>(p.hessian_pattern().nnz()));
+    double fx = 0;
+    REQUIRE(p.eval_f(x, fx));
+    out[0] = fx;
+    std::span<double> o(out);
+    REQUIRE(p.eval_grad_f(x, o.subspan(1, 3)));
+    REQUIRE(p.eval_g(x, o.subspan(4, 2)));
+    REQUIRE(p.eval_jac_g(x, o.subspan(6, 4)));
+    REQUIRE(p.eval_hessian(x, 1.3, lambda, o.subspan(10)));
+    return out;
+  };
+  REQUIRE(p.jacobian_pattern().nnz() == 4);
+  const auto before = values();
+  // The Function itself (cost and rows), its cost gradient, its Jacobian, its Hessian.
+  CHECK(p.compile_native(opt).functions == 4);
+  CHECK(values() == before);
+}
+
+TEST_CASE(
+    "StagedProblem::compile_native: a compiler that fails names the block, and the problem "
+    "keeps evaluating as before",
+    "[nlp][jit]") {
+  TempDir dir;
+  sym::Function::JitOptions opt;
+  opt.cache_dir = dir.path.string();
+  opt.compiler = "/nonexistent/belay-no-such-cc";
+  Pendulum pend(5);
+  StagedProblem& p = pend.nlp;
+  const auto x = random_vector(static_cast<std::size_t>(p.n_var()), 31);
+  const auto lambda = random_vector(static_cast<std::size_t>(p.n_con()), 32);
+  const Values before = evaluate(p, x, lambda);
+  CHECK_THROWS_WITH(p.compile_native(opt, 2), Catch::Contains("native code for block '") &&
+                                                  Catch::Contains("belay-no-such-cc"));
+  CHECK_FALSE(p.is_native());
+  require_identical(evaluate(p, x, lambda), before);
+  StagedProblem unfinished(2);
+  CHECK_THROWS_WITH(unfinished.compile_native({}), Catch::Contains("compile_native"));
 }

@@ -4,9 +4,13 @@
 #include "workers.hpp"
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <stdexcept>
+#include <thread>
 #include <unordered_map>
 
 namespace belay::nlp {
@@ -377,6 +381,69 @@ void StagedProblem::bounds(std::span<double> x_lb, std::span<double> x_ub, std::
 
 void StagedProblem::initial_guess(std::span<double> x0) const {
   std::copy(x0_.begin(), x0_.end(), x0.begin());
+}
+
+StagedProblem::NativeReport StagedProblem::compile_native(const sym::Function::JitOptions& options,
+                                                          int jobs) {
+  check_finalized("compile_native");
+  const auto start = std::chrono::steady_clock::now();
+  // What to compile: a Function block's cost and rows are its one Function (compiled once).
+  struct Job {
+    Stage* block;
+    sym::Function* target;
+    sym::Function native;
+  };
+  std::vector<Job> todo;
+  for (Stage& s : blocks_) {
+    std::vector<sym::Function*> fs{&s.grad, &s.jac, &s.hess};
+    if (s.from_function)
+      fs.push_back(&s.fun);
+    else
+      fs.insert(fs.end(), {&s.cost, &s.g});
+    for (sym::Function* f : fs)
+      if (f->n_out() > 0 && !f->is_numeric() && !f->is_native()) todo.push_back({&s, f, {}});
+  }
+  std::atomic<std::size_t> next{0};
+  std::mutex failed_mutex;
+  std::string failed;
+  auto work = [&] {
+    for (std::size_t i = next++; i < todo.size(); i = next++) {
+      try {
+        todo[i].native = todo[i].target->jit(options);
+      } catch (const std::exception& e) {
+        const std::lock_guard<std::mutex> lock(failed_mutex);
+        if (failed.empty())
+          failed = "nlp::StagedProblem: native code for block '" + todo[i].block->family +
+                   "': " + e.what();
+        next = todo.size();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < std::clamp(jobs, 1, 64); ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  if (!failed.empty()) throw std::runtime_error(failed);
+  NativeReport report;
+  for (Job& j : todo) {
+    report.instructions += j.target->n_instructions();
+    *j.target = std::move(j.native);
+    ++report.functions;
+  }
+  for (Stage& s : blocks_)
+    if (s.from_function) {
+      if (s.has_cost) s.cost = s.fun;
+      if (s.ng > 0) s.g = s.fun;
+    }
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return report;
+}
+
+bool StagedProblem::is_native() const {
+  for (const Stage& s : blocks_)
+    for (const sym::Function* f : {&s.cost, &s.grad, &s.g, &s.jac, &s.hess, &s.fun})
+      if (f->n_out() > 0 && f->is_native()) return true;
+  return false;
 }
 
 int StagedProblem::set_threads(int n) {

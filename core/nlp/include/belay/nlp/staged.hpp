@@ -113,6 +113,22 @@ class StagedProblem : public Problem {
   int n_blocks() const { return static_cast<int>(blocks_.size()); }
   int n_instances() const { return static_cast<int>(instances_.size()); }
 
+  // ---- native code ----
+  // After finalize(): every compiled block function (cost, gradient, rows, Jacobian, Lagrangian
+  // Hessian) replaced by its native copy (sym::Function::jit: C from the register program, built
+  // by the system compiler, the objects cached on disk and reused). The values stay bitwise the
+  // interpreter's, so the iterates of a solve do not change; evaluations get several times
+  // faster. Numeric Function blocks (an integrator step) are left as they are. `jobs` compilers
+  // run at once. Throws std::runtime_error naming the block if the compiler fails; the problem
+  // is then unchanged.
+  struct NativeReport {
+    int functions = 0;             // Functions now native
+    std::size_t instructions = 0;  // their interpreter instructions, in all
+    double seconds = 0;            // wall time, compilation or cache lookups included
+  };
+  NativeReport compile_native(const sym::Function::JitOptions& options, int jobs = 2);
+  bool is_native() const;  // some block function is native code (compile_native() has run)
+
   // ---- nlp::Problem ----
   int set_threads(int n) override;  // 1 .. 64; returns the number used
   int n_var() const override { return n_var_; }
