@@ -53,7 +53,8 @@ struct RiccatiSolver::Step {
   std::vector<int> rp, cp;  // row i of E is row rp[i] of [Du Dx]; column j is v[cp[j]]
   MatrixXd Z, Y, C, T, K;   // nv x nz, nv x nx, nz x nz (lower), nz x nx, nv x nx
   VectorXd r, d, dt, y, w, t, kv, gv, z, mu;  // right-hand-side pieces (nv or mmax)
-  VectorXd rs;  // row scales: row i of [Du Dx] enters the LU divided by its largest entry
+  VectorXd rs;       // row scales: row i of [Du Dx] enters the LU divided by its largest entry
+  VectorXd up, own;  // lu()'s row maxima of the remaining control part and of the whole row
 
   // Stage data (unused by the stage-0 problem): cost-to-go V(x~) = 1/2 x~'P x~ + pv'x~ on the
   // pushed rows Γ x~ + γ = 0 (Γ = the last rows of E's x part, γ = the last entries of dt).
@@ -75,6 +76,8 @@ struct RiccatiSolver::Step {
     for (VectorXd* v : {&r, &y, &w, &t, &kv, &gv}) *v = VectorXd::Zero(nv);
     for (VectorXd* v : {&d, &dt, &z, &mu}) *v = VectorXd::Zero(mmax);
     rs = VectorXd::Ones(mmax);
+    up = VectorXd::Zero(mmax);
+    own = VectorXd::Zero(mmax);
   }
   int nz() const { return nv - rho; }
   int pushed() const { return m - rho; }
@@ -111,22 +114,46 @@ struct RiccatiSolver::Step {
     };
     for (int j = 0; j < std::min(mact, nv); ++j) {
       if (nx > 0) {
+        // The rows' maxima as column-wise reductions over the block (E is column-major: a
+        // row's entries are strided, and this test costs as much as the elimination itself).
+        const int nr = mact - j;
+        up.segment(j, nr) = E.block(j, j, nr, nv - j).cwiseAbs().rowwise().maxCoeff();
+        own.segment(j, nr) = E.block(j, nv, nr, nx).cwiseAbs().rowwise().maxCoeff();
         for (int i = j; i < mact;) {
-          const double up = E.row(i).segment(j, nv - j).cwiseAbs().maxCoeff();
-          const double own = std::max(up, E.row(i).segment(nv, nx).cwiseAbs().maxCoeff());
-          if (up > rank_tol * own) {
+          if (up(i) > rank_tol * std::max(up(i), own(i))) {
             ++i;
             continue;
           }
           --mact;
-          if (i != mact) swap_rows(i, mact);
+          if (i != mact) {
+            swap_rows(i, mact);
+            std::swap(up(i), up(mact));
+            std::swap(own(i), own(mact));
+          }
         }
         if (j >= mact) break;
       }
       Eigen::Index pi = 0, pc = 0;
-      const double piv = E.block(j, j, mact - j, nv - j).cwiseAbs().maxCoeff(&pi, &pc);
+      double piv = 0;
+      if (nx > 0) {
+        // From the row maxima: the entry Eigen's maxCoeff(&i, &j) would find (the first in
+        // column-major order holding the largest magnitude), without another pass over the block.
+        piv = up.segment(j, mact - j).maxCoeff();
+        pc = nv;
+        for (int i = j; i < mact; ++i) {
+          if (up(i) != piv) continue;
+          for (int c = j; c < pc; ++c)
+            if (std::abs(E(i, c)) == piv) {
+              pi = i, pc = c;
+              break;
+            }
+        }
+        if (pc == nv) break;  // no entry equals the maximum: not finite
+      } else {
+        piv = E.block(j, j, mact - j, nv - j).cwiseAbs().maxCoeff(&pi, &pc);
+        pi += j, pc += j;
+      }
       if (!(piv > floor)) break;
-      pi += j, pc += j;
       if (pi != j) swap_rows(j, static_cast<int>(pi));
       if (pc != j) {
         E.col(j).head(m).swap(E.col(pc).head(m));
@@ -290,11 +317,15 @@ struct RiccatiSolver::Work {
   VectorXd q, v;
   Scratch sc;
   // The border of the last stage's rows: dw_K/dnu (nw_K x ng_K), S = G_K dw_K/dnu, the Cholesky
-  // of -S (in `schur`'s C), and a solution to hold the sweeps that build them.
+  // of -S (in `schur`'s C).
   MatrixXd WK, SK;
   Step schur;
   VectorXd hK, nuK;  // h_K's addition (G_K' e_i in factor(), G_K' nu in solve()), and nu
-  QpSolution tmp;
+  // border_sweeps(): per lane (one per border row) the cost-to-go's vector and the pushed rows'
+  // right-hand side of the stage after (pv, dt: `n` the one read, `c` the one written), the
+  // states of the stage (xt), and per stage the feedforward terms (kv).
+  MatrixXd pv_n, pv_c, dt_n, dt_c, xt;
+  std::vector<MatrixXd> kv;
 };
 
 RiccatiSolver::RiccatiSolver(const StageQp& shape, RiccatiOptions options)
@@ -350,7 +381,12 @@ RiccatiSolver::RiccatiSolver(std::vector<StageDims> dims, int np, RiccatiOptions
   w.schur.size(last.ng, 0, 0);
   w.hK = VectorXd::Zero(nwK);
   w.nuK = VectorXd::Zero(last.ng);
-  w.tmp = make_solution(check);
+  int mmax = 0;
+  for (const Step& s : st_) mmax = std::max(mmax, s.mmax);
+  for (MatrixXd* m : {&w.pv_n, &w.pv_c, &w.xt}) *m = MatrixXd::Zero(mx, last.ng);
+  for (MatrixXd* m : {&w.dt_n, &w.dt_c}) *m = MatrixXd::Zero(mmax, last.ng);
+  w.kv.resize(st_.size());
+  for (std::size_t k = 0; k < st_.size(); ++k) w.kv[k] = MatrixXd::Zero(st_[k].nv, last.ng);
 }
 
 RiccatiSolver::~RiccatiSolver() = default;
@@ -384,17 +420,11 @@ FactorInfo RiccatiSolver::factor(const StageQp& qp) {
   const int K = static_cast<int>(dims_.size()) - 1;
   const int ngK = dims_.back().ng;
   if (opt_.border_last_rows && ngK > 0 && recursion(qp, true).inertia == Inertia::correct) {
-    // dw_K/dnu column by column: the solution for h_K = G_K' e_i and no other right-hand side.
+    // dw_K/dnu: the solutions for h_K = G_K' e_i and no other right-hand side.
     Work& w = *w_;
     const QpStage& qK = qp[K];
-    const int nx = dims_.back().nx;
     factored_ = true;
-    for (int i = 0; i < ngK; ++i) {
-      w.hK = qK.G.row(i).transpose();
-      sweep(qp, true, true, w.tmp);
-      w.WK.col(i).head(nx) = w.tmp.x.back();
-      w.WK.col(i).tail(np_) = w.tmp.p;
-    }
+    border_sweeps(qp);
     w.SK.noalias() = qK.G * w.WK;
     // -S is symmetric positive semidefinite: definite unless the rows are dependent on the
     // dynamics and the other rows (then the pushed-back recursion below says so).
@@ -499,7 +529,7 @@ void RiccatiSolver::solve(const StageQp& qp, QpSolution& out) {
   detail::check_solution("RiccatiSolver::solve", qp, out);
   if (!factored_)
     throw std::logic_error("RiccatiSolver::solve: the last factor() was not `correct`");
-  sweep(qp, false, false, out);
+  sweep(qp, false, out);
   if (border_ == 0) return;
   // The border: w_K(nu) = w_K + (dw_K/dnu) nu must satisfy G_K w_K(nu) + g_K = 0, so
   // -S nu = G_K w_K + g_K; then one more sweep with h_K + G_K' nu. (Adding nu_i times the
@@ -515,11 +545,96 @@ void RiccatiSolver::solve(const StageQp& qp, QpSolution& out) {
   L.solveInPlace(w.nuK);
   L.transpose().solveInPlace(w.nuK);
   w.hK.noalias() = qK.G.transpose() * w.nuK;
-  sweep(qp, false, true, out);
+  sweep(qp, true, out);
   out.nu.back() = w.nuK;
 }
 
-void RiccatiSolver::sweep(const StageQp& qp, bool homogeneous, bool push_K, QpSolution& out) {
+// dw_K/dnu column by column: for row i of G_K the solution with h_K = G_K' e_i and no other
+// right-hand side, of which only x_K and p are kept. Each column is computed with exactly the
+// operations of a homogeneous sweep() with h_K pushed, so the bits are the same; but the stages are
+// the outer loop and the columns (lanes) the inner one, so that a stage's matrices are read from
+// memory once for all of them rather than once per column (the sweeps are memory-bound).
+void RiccatiSolver::border_sweeps(const StageQp& qp) {
+  Work& w = *w_;
+  const int np = np_;
+  const int K = static_cast<int>(dims_.size()) - 1;
+  const int lanes = dims_.back().ng;
+  const QpStage& qK = qp[K];
+  for (int k = K; k >= 0; --k) {
+    Step& s = st_[static_cast<std::size_t>(k)];
+    const StageDims& d = dims_[static_cast<std::size_t>(k)];
+    const QpStage& q = qp[k];
+    const int nx = d.nx, ng = d.ng, nxt = nx + np;
+    const int nx1 = k < K ? dims_[static_cast<std::size_t>(k) + 1].nx : 0, nxt1 = nx1 + np;
+    const int ngam = k < K ? st_[static_cast<std::size_t>(k) + 1].pushed() : 0;
+    for (int l = 0; l < lanes; ++l) {
+      auto qv = w.q.head(nxt);
+      s.r.setZero();
+      qv.setZero();
+      s.d.head(ng).setZero();
+      if (k == K) {
+        w.hK = qK.G.row(l).transpose();
+        qv += w.hK;
+      } else {
+        auto v = w.v.head(nxt1);
+        v = w.pv_n.col(l).head(nxt1);
+        s.r.noalias() += q.B.transpose() * v.head(nx1);
+        qv.head(nx).noalias() += q.A.transpose() * v.head(nx1);
+        qv.tail(np).noalias() += q.P.transpose() * v.head(nx1);
+        qv.tail(np) += v.tail(np);
+        auto dg = s.d.segment(ng, ngam);
+        dg = w.dt_n.col(l).head(ngam);
+      }
+      s.rhs();
+      s.pv = qv;
+      if (s.rho > 0) {
+        s.pv.noalias() += s.Y.transpose() * s.w;
+        s.pv.noalias() += s.S.transpose() * s.y;
+      }
+      s.pv.noalias() -= s.T.topRows(s.nz()).transpose() * s.t.head(s.nz());
+      w.pv_c.col(l).head(nxt) = s.pv;
+      w.dt_c.col(l).head(s.pushed()) = s.gamma_rhs();
+      w.kv[static_cast<std::size_t>(k)].col(l) = s.kv;
+    }
+    std::swap(w.pv_n, w.pv_c);
+    std::swap(w.dt_n, w.dt_c);
+  }
+  // Stage 0's x~_0, then forward: the states.
+  Step& s0 = st_.back();
+  Step& first = st_[0];
+  for (int l = 0; l < lanes; ++l) {
+    s0.r = w.pv_n.col(l).head(first.nx);
+    s0.d.head(s0.m) = w.dt_n.col(l).head(s0.m);
+    s0.rhs();
+    w.xt.col(l).head(first.nx) = s0.kv;
+  }
+  for (int k = 0; k < K; ++k) {
+    Step& s = st_[static_cast<std::size_t>(k)];
+    Step& n = st_[static_cast<std::size_t>(k) + 1];
+    const QpStage& q = qp[k];
+    const int nx = dims_[static_cast<std::size_t>(k)].nx;
+    const int nx1 = dims_[static_cast<std::size_t>(k) + 1].nx;
+    for (int l = 0; l < lanes; ++l) {
+      s.xt = w.xt.col(l).head(s.nx);
+      s.u = w.kv[static_cast<std::size_t>(k)].col(l);
+      s.u.noalias() += s.K * s.xt;
+      auto x1 = n.xt.head(nx1);
+      x1.setZero();
+      x1.noalias() += q.A * s.xt.head(nx);
+      x1.noalias() += q.B * s.u;
+      x1.noalias() += q.P * s.xt.tail(np);
+      n.xt.tail(np) = s.xt.tail(np);
+      w.xt.col(l).head(n.nx) = n.xt;
+    }
+  }
+  const int nxK = dims_.back().nx;
+  for (int l = 0; l < lanes; ++l) {
+    w.WK.col(l).head(nxK) = w.xt.col(l).head(nxK);
+    w.WK.col(l).tail(np) = w.xt.col(l).segment(nxK, np);
+  }
+}
+
+void RiccatiSolver::sweep(const StageQp& qp, bool push_K, QpSolution& out) {
   Work& w = *w_;
   const int np = np_;
   const int K = static_cast<int>(dims_.size()) - 1;
@@ -530,23 +645,17 @@ void RiccatiSolver::sweep(const StageQp& qp, bool homogeneous, bool push_K, QpSo
     const QpStage& q = qp[k];
     const int nx = d.nx, nu = d.nu, ng = d.ng, nxt = nx + np;
     auto qv = w.q.head(nxt);
-    if (homogeneous) {
-      s.r.setZero();
-      qv.setZero();
-      s.d.head(ng).setZero();
-    } else {
-      s.r = q.h.segment(nx, nu);
-      qv.head(nx) = q.h.head(nx);
-      qv.tail(np) = q.h.tail(np);
-      s.d.head(ng) = q.g;
-    }
+    s.r = q.h.segment(nx, nu);
+    qv.head(nx) = q.h.head(nx);
+    qv.tail(np) = q.h.tail(np);
+    s.d.head(ng) = q.g;
     if (push_K && k == K) qv += w.hK;  // stage K has no controls: h_K is [x_K; p]
     if (k < K) {
       const Step& n = st_[static_cast<std::size_t>(k) + 1];
       const int nx1 = dims_[static_cast<std::size_t>(k) + 1].nx, nxt1 = nx1 + np;
       auto v = w.v.head(nxt1);  // P_{k+1} b~ + p_{k+1}
       v = n.pv;
-      if (!homogeneous) v.noalias() += n.P.leftCols(nx1) * q.b;
+      v.noalias() += n.P.leftCols(nx1) * q.b;
       s.r.noalias() += q.B.transpose() * v.head(nx1);
       qv.head(nx).noalias() += q.A.transpose() * v.head(nx1);
       qv.tail(np).noalias() += q.P.transpose() * v.head(nx1);
@@ -554,7 +663,7 @@ void RiccatiSolver::sweep(const StageQp& qp, bool homogeneous, bool push_K, QpSo
       const int ngam = n.pushed();
       auto dg = s.d.segment(ng, ngam);
       dg = n.gamma_rhs();
-      if (!homogeneous) dg.noalias() += n.gamma_rows().leftCols(nx1) * q.b;
+      dg.noalias() += n.gamma_rows().leftCols(nx1) * q.b;
     }
     s.rhs();
     s.pv = qv;
@@ -592,10 +701,7 @@ void RiccatiSolver::sweep(const StageQp& qp, bool homogeneous, bool push_K, QpSo
       const int ngam = n.pushed();
       n.eta.head(ngam) = s.mu.segment(ng, ngam);
       auto x1 = n.xt.head(nx1);
-      if (homogeneous)
-        x1.setZero();
-      else
-        x1 = q.b;
+      x1 = q.b;
       x1.noalias() += q.A * s.xt.head(nx);
       x1.noalias() += q.B * s.u;
       x1.noalias() += q.P * s.xt.tail(np);

@@ -81,9 +81,11 @@ class RiccatiSolver final : public KktSolver {
   FactorInfo fail(Inertia what, int k, const char* why);
   // The backward factorization; with `border` the last stage's rows are left out.
   FactorInfo recursion(const StageQp& qp, bool border);
-  // One backward and forward pass with the last factorization. `homogeneous` reads no h, b, g
-  // from qp (all zero); with `push_K`, w.hK is added to the last stage's gradient h_K.
-  void sweep(const StageQp& qp, bool homogeneous, bool push_K, QpSolution& out);
+  // One backward and forward pass with the last factorization; with `push_K`, w.hK is added to
+  // the last stage's gradient h_K.
+  void sweep(const StageQp& qp, bool push_K, QpSolution& out);
+  // The border's homogeneous solutions dw_K/dnu (into the work's WK), all rows in one pass.
+  void border_sweeps(const StageQp& qp);
 
   RiccatiOptions opt_;
   std::vector<StageDims> dims_;
