@@ -92,8 +92,9 @@ Command add_solve(CLI::App& app) {
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
   cmd->add_flag("--jit", a->jit,
-                "Evaluate the NLP's block functions as native code: C built by the system "
-                "compiler once and cached ($BELAY_JIT_CACHE, else ~/.cache/belay/jit). With the "
+                "Evaluate the NLP's block functions (and a --continuation's coarse levels') as "
+                "native code: C built by the system compiler once and cached ($BELAY_JIT_CACHE, "
+                "else ~/.cache/belay/jit). With the "
                 "default flags the values are the interpreter's to the last bit, so the "
                 "iterates are the same, only faster");
   cmd->add_option("--jit-compiler", a->jit_options.compiler, "With --jit: the C compiler")
@@ -123,6 +124,19 @@ Command add_solve(CLI::App& app) {
         throw std::invalid_argument(a->guess_from + ": " + e.what());
       }
     }
+    // --jit and --threads, for every NLP this command solves (the coarse levels too).
+    auto prepare = [&a](nlp::StagedProblem& nlp) {
+      if (a->jit) {
+        const auto r = nlp.compile_native(a->jit_options);
+        std::cout << fmt::format(
+            "belay: native code for {} block functions ({} instructions), {:.3f} s\n", r.functions,
+            r.instructions, r.seconds);
+      }
+      if (a->threads > 1) {
+        const int used = nlp.set_threads(a->threads);
+        std::cout << fmt::format("belay: evaluations on {} thread{}\n", used, used > 1 ? "s" : "");
+      }
+    };
     nlohmann::json continuation;   // one entry per coarse solve
     std::string coarse_file;       // the last coarse result
     double continuation_time = 0;  // s spent on the coarse solves (not setup)
@@ -150,6 +164,7 @@ Command add_solve(CLI::App& app) {
         std::vector<run::GuessFit> cfits;
         auto cd = run::transcribe(c, &cfits);
         const nlohmann::json coarse_fits = report_guess_fits(cfits);
+        prepare(cd->nlp());
         const nlp::Result cr = c.solver->solve(cd->nlp());
         const std::string dir = a->out + "/continuation_" + std::to_string(i);
         run::SolveInfo ci;
@@ -181,16 +196,7 @@ Command add_solve(CLI::App& app) {
     auto disc = run::transcribe(s, &fits);
     const nlohmann::json guess_fits = report_guess_fits(fits);
     auto& nlp = disc->nlp();
-    if (a->jit) {
-      const auto r = nlp.compile_native(a->jit_options);
-      std::cout << fmt::format(
-          "belay: native code for {} block functions ({} instructions), {:.3f} s\n", r.functions,
-          r.instructions, r.seconds);
-    }
-    if (a->threads > 1) {
-      const int used = nlp.set_threads(a->threads);
-      std::cout << fmt::format("belay: evaluations on {} thread{}\n", used, used > 1 ? "s" : "");
-    }
+    prepare(nlp);
     const double setup_time =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() -
         continuation_time;

@@ -346,7 +346,12 @@ belay_cli_test(solve-jit-compiler 2
   ARGS solve ${PROJECT_SOURCE_DIR}/benchmarks/problems/brachistochrone.yaml --jit
        --jit-compiler /nonexistent/belay-no-such-cc -o ${CMAKE_CURRENT_BINARY_DIR}/solve-jit-compiler
   MATCH "native code for block '" "belay-no-such-cc")
-set_property(TEST cli:solve-jit cli:solve-jit-compiler APPEND PROPERTY ENVIRONMENT
+# With --continuation the coarse levels are compiled too: one line before the coarse result,
+# one after it for the problem itself.
+belay_cli_test(solve-jit-continuation 0
+  ARGS solve good_schedule.yaml --continuation 0.5 --jit -o ${CMAKE_CURRENT_BINARY_DIR}/solve-jit-continuation
+  MATCH "native code for [0-9]+ block functions(.|\n)*continuation 0 \\(10 intervals\\): Solve_Succeeded(.|\n)*native code for [0-9]+ block functions(.|\n)*Solve_Succeeded after")
+set_property(TEST cli:solve-jit cli:solve-jit-compiler cli:solve-jit-continuation APPEND PROPERTY ENVIRONMENT
   "BELAY_JIT_CACHE=${CMAKE_CURRENT_BINARY_DIR}/jit-cache")
 belay_cli_test(solve-threads-range 2
   ARGS solve ${PROJECT_SOURCE_DIR}/benchmarks/problems/brachistochrone.yaml --threads 0

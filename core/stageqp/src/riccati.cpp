@@ -27,6 +27,24 @@ template <class Tri, class B>
 void solve_in_place(const Tri& tri, B&& b) {
   if (b.size() > 0) tri.solveInPlace(b);
 }
+// The backward sweeps' step through the dynamics: with v = the next stage's cost-to-go vector
+// (P_{k+1} b~ + p_{k+1}), r += B'v and q~ += A~'v.
+template <class V, class R, class Qv>
+void pull_back(const QpStage& q, const V& v, int nx1, int nx, int np, R& r, Qv& qv) {
+  r.noalias() += q.B.transpose() * v.head(nx1);
+  qv.head(nx).noalias() += q.A.transpose() * v.head(nx1);
+  qv.tail(np).noalias() += q.P.transpose() * v.head(nx1);
+  qv.tail(np) += v.tail(np);
+}
+
+// The forward sweeps' step: x1 (holding b, or zero) += A x + B u + P p; p carried along.
+template <class X1, class Xt, class U, class Xt1>
+void push_forward(const QpStage& q, const Xt& xt, const U& u, int nx, int np, X1& x1, Xt1& xt1) {
+  x1.noalias() += q.A * xt.head(nx);
+  x1.noalias() += q.B * u;
+  x1.noalias() += q.P * xt.tail(np);
+  xt1.tail(np) = xt.tail(np);
+}
 }  // namespace
 
 // One constrained minimization of the recursion, in v with x as a parameter:
@@ -290,6 +308,18 @@ struct RiccatiSolver::Step {
       kv = y;
       kv.noalias() -= Z.leftCols(nzv) * tmp;
     }
+  }
+
+  // After rhs(): the cost-to-go's vector pv = q + Y'w + S'y - T't, from the stage's own q~ (and
+  // what the stage after it contributes).
+  template <class Q>
+  void value_vector(const Q& qv) {
+    pv = qv;
+    if (rho > 0) {
+      pv.noalias() += Y.transpose() * w;
+      pv.noalias() += S.transpose() * y;
+    }
+    pv.noalias() -= T.topRows(nz()).transpose() * t.head(nz());
   }
 
   // The rows' multipliers mu (m) at the solution v, x, given mu2 = the pushed rows' multipliers:
@@ -578,20 +608,12 @@ void RiccatiSolver::border_sweeps(const StageQp& qp) {
       } else {
         auto v = w.v.head(nxt1);
         v = w.pv_n.col(l).head(nxt1);
-        s.r.noalias() += q.B.transpose() * v.head(nx1);
-        qv.head(nx).noalias() += q.A.transpose() * v.head(nx1);
-        qv.tail(np).noalias() += q.P.transpose() * v.head(nx1);
-        qv.tail(np) += v.tail(np);
+        pull_back(q, v, nx1, nx, np, s.r, qv);
         auto dg = s.d.segment(ng, ngam);
         dg = w.dt_n.col(l).head(ngam);
       }
       s.rhs();
-      s.pv = qv;
-      if (s.rho > 0) {
-        s.pv.noalias() += s.Y.transpose() * s.w;
-        s.pv.noalias() += s.S.transpose() * s.y;
-      }
-      s.pv.noalias() -= s.T.topRows(s.nz()).transpose() * s.t.head(s.nz());
+      s.value_vector(qv);
       w.pv_c.col(l).head(nxt) = s.pv;
       w.dt_c.col(l).head(s.pushed()) = s.gamma_rhs();
       w.kv[static_cast<std::size_t>(k)].col(l) = s.kv;
@@ -620,10 +642,7 @@ void RiccatiSolver::border_sweeps(const StageQp& qp) {
       s.u.noalias() += s.K * s.xt;
       auto x1 = n.xt.head(nx1);
       x1.setZero();
-      x1.noalias() += q.A * s.xt.head(nx);
-      x1.noalias() += q.B * s.u;
-      x1.noalias() += q.P * s.xt.tail(np);
-      n.xt.tail(np) = s.xt.tail(np);
+      push_forward(q, s.xt, s.u, nx, np, x1, n.xt);
       w.xt.col(l).head(n.nx) = n.xt;
     }
   }
@@ -656,22 +675,14 @@ void RiccatiSolver::sweep(const StageQp& qp, bool push_K, QpSolution& out) {
       auto v = w.v.head(nxt1);  // P_{k+1} b~ + p_{k+1}
       v = n.pv;
       v.noalias() += n.P.leftCols(nx1) * q.b;
-      s.r.noalias() += q.B.transpose() * v.head(nx1);
-      qv.head(nx).noalias() += q.A.transpose() * v.head(nx1);
-      qv.tail(np).noalias() += q.P.transpose() * v.head(nx1);
-      qv.tail(np) += v.tail(np);
+      pull_back(q, v, nx1, nx, np, s.r, qv);
       const int ngam = n.pushed();
       auto dg = s.d.segment(ng, ngam);
       dg = n.gamma_rhs();
       dg.noalias() += n.gamma_rows().leftCols(nx1) * q.b;
     }
     s.rhs();
-    s.pv = qv;
-    if (s.rho > 0) {
-      s.pv.noalias() += s.Y.transpose() * s.w;
-      s.pv.noalias() += s.S.transpose() * s.y;
-    }
-    s.pv.noalias() -= s.T.topRows(s.nz()).transpose() * s.t.head(s.nz());
+    s.value_vector(qv);
   }
   // Stage 0: x~_0 and the multipliers of the rows left on it.
   Step& s0 = st_.back();
@@ -702,10 +713,7 @@ void RiccatiSolver::sweep(const StageQp& qp, bool push_K, QpSolution& out) {
       n.eta.head(ngam) = s.mu.segment(ng, ngam);
       auto x1 = n.xt.head(nx1);
       x1 = q.b;
-      x1.noalias() += q.A * s.xt.head(nx);
-      x1.noalias() += q.B * s.u;
-      x1.noalias() += q.P * s.xt.tail(np);
-      n.xt.tail(np) = s.xt.tail(np);
+      push_forward(q, s.xt, s.u, nx, np, x1, n.xt);
       auto v = w.v.head(nxt1);  // lambda~_k = P_{k+1} x~_{k+1} + p_{k+1} + Γ_{k+1}' eta_{k+1}
       v = n.pv;
       v.noalias() += n.P * n.xt;
