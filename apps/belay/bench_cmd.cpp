@@ -263,13 +263,7 @@ int submit(bench::SlurmSweep& s, const std::vector<int>& tasks, const BenchArgs&
     const fs::path rd = s.out / "runs" / r.slug;
     fs::remove_all(rd);
     fs::create_directories(rd);
-    std::vector<std::string> argv = {exe.string(), "solve", r.config.string()};
-    for (const auto& x : r.sets) {
-      argv.push_back("--set");
-      argv.push_back(x.text);
-    }
-    argv.push_back("-o");
-    argv.push_back(rd.string());
+    const std::vector<std::string> argv = bench::solve_command(exe.string(), r, rd);
     std::ofstream(rd / "command.txt") << command_line(argv) << "\n";
   }
   bench::SbatchOptions o;
@@ -504,15 +498,9 @@ Command add_bench(CLI::App& app) {
     for (std::size_t k : order) {
       const auto& r = sw.runs[k];
       bench::Job j;
-      j.argv = {exe.string(), "solve", r.config.string()};
+      j.argv = bench::solve_command(exe.string(), r, out / "runs" / r.slug);
       // The child runs this very executable, even if a rebuild replaces the file meanwhile.
       j.executable = "/proc/self/exe";
-      for (const auto& s : r.sets) {
-        j.argv.push_back("--set");
-        j.argv.push_back(s.text);
-      }
-      j.argv.push_back("-o");
-      j.argv.push_back((out / "runs" / r.slug).string());
       j.log = out / "runs" / r.slug / "log.txt";
       j.time_limit = r.time_limit;
       jobs_list.push_back(std::move(j));

@@ -287,6 +287,11 @@ belay_cli_test(bench-dry-run 0 ARGS bench ${sweeps}/quick.yaml --dry-run
 belay_cli_test(bench-standard-valid 0 ARGS bench ${sweeps}/standard.yaml --dry-run
   MATCH "B1 N=200 radau3/-/ipopt" "B4 n=8 ms/rk4/ipopt" "jump ms/rk4/ipopt")
 belay_cli_test(bench-missing-sweep 2 ARGS bench no_such_sweep.yaml MATCH "no_such_sweep.yaml")
+# solve: {jit, threads}: belay solve's own flags on every run's command line; checked like any key.
+belay_cli_test(bench-solve-flags 0 ARGS bench bench_solve_flags.yaml --dry-run
+  MATCH "ok, 1 runs" " solve [^ ]*good.yaml --jit --threads 2 -o ")
+belay_cli_test(bench-bad-solve-flags 2 ARGS bench bench_bad_solve_flags.yaml
+  MATCH "bench_bad_solve_flags.yaml:4:" "solve.threads")
 belay_cli_test(bench-bad-key 2 ARGS bench bench_bad_key.yaml
   MATCH "bench_bad_key.yaml:5:" "transcriptions\\[0\\].optoins" "unknown")
 belay_cli_test(bench-unknown-plugin 2 ARGS bench bench_unknown_plugin.yaml

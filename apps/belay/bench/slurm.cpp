@@ -272,9 +272,9 @@ std::string job_script(const SlurmSweep& s, const std::vector<int>& tasks, const
     const fs::path dir = s.out / "runs" / r.slug;
     // Below Slurm's limit the run stops at its own, as in a local sweep; at it, Slurm stops it.
     const bool own_limit = r.time_limit < 60.0 * time_minutes;
-    std::string cmd = shell_quote(exe.string()) + " solve " + shell_quote(r.config.string());
-    for (const auto& a : r.sets) cmd += " --set " + shell_quote(a.text);
-    cmd += " -o " + shell_quote(dir.string());
+    std::string cmd;
+    for (const auto& a : solve_command(exe.string(), r, dir))
+      cmd += (cmd.empty() ? "" : " ") + shell_quote(a);
     cases += fmt::format("  {})  # {}\n    run={}; limit={:g}\n    set -- {} ;;\n", t, r.label,
                          shell_quote(dir.string()), own_limit ? r.time_limit : 0.0, cmd);
   }

@@ -29,6 +29,7 @@ const char* const sweep_format_help =
   jobs: 2                  # runs at once (default: the number of cores; -j overrides)
   repeat: 1                # runs per combination (tables show the median times)
   set: {key.path: value}   # --set assignments for every run
+  solve: {jit: true, threads: 2}   # belay solve's --jit and --threads for every run
   problems:                # required
     - name: B1                              # required, unique
       config: ../problems/cart_pole.yaml    # the problem config
@@ -481,6 +482,19 @@ std::string slug(const std::string& s) {
 
 }  // namespace
 
+std::vector<std::string> solve_command(const std::string& exe, const Run& run,
+                                       const fs::path& out_dir) {
+  std::vector<std::string> argv = {exe, "solve", run.config.string()};
+  argv.insert(argv.end(), run.solve_flags.begin(), run.solve_flags.end());
+  for (const auto& a : run.sets) {
+    argv.push_back("--set");
+    argv.push_back(a.text);
+  }
+  argv.push_back("-o");
+  argv.push_back(out_dir.string());
+  return argv;
+}
+
 std::string flow_yaml(const Node& n) {
   switch (n.kind()) {
     case Node::Kind::null:
@@ -517,6 +531,10 @@ Sweep load_sweep(const fs::path& file, plugin::Registry& registry) {
       Option::any("only").doc("Patterns; every run must match one"),
       Option::any("exclude").doc("Patterns; no run may match one"),
       Option::any("set").doc("{key.path: value} for every run"),
+      Option::map("solve", Schema{Option::boolean("jit").doc("belay solve --jit for every run"),
+                                  Option::integer("threads").min(1).max(64).doc(
+                                      "belay solve --threads for every run")})
+          .doc("belay solve's own flags for every run"),
       Option::real("time_limit").default_value(600.0).min(0).doc("s of wall time per run"),
       Option::integer("jobs").min(1).doc("Runs at once (default: the number of cores)"),
       Option::integer("repeat").default_value(1).min(1).doc("Runs per combination")};
@@ -525,6 +543,15 @@ Sweep load_sweep(const fs::path& file, plugin::Registry& registry) {
   if (!(sw.time_limit > 0)) throw top.error("time_limit", "must be > 0");
   sw.jobs = top.get_or<int>("jobs", 0);
   sw.repeat = top.get<int>("repeat");
+  std::vector<std::string> flags;
+  if (top.has("solve")) {
+    const Options so = top.get<Options>("solve");
+    if (so.get_or<bool>("jit", false)) flags.push_back("--jit");
+    if (so.has("threads")) {
+      flags.push_back("--threads");
+      flags.push_back(std::to_string(so.get<int>("threads")));
+    }
+  }
   const Rules global = parse_rules(top);
   std::vector<Assignment> global_sets;
   if (top.has("set")) {
@@ -669,6 +696,7 @@ Sweep load_sweep(const fs::path& file, plugin::Registry& registry) {
             axis_sets(base, "integrator", *in, r.sets);
             axis_sets(base, "solver", s, r.sets);
             r.time_limit = p.time_limit.value_or(sw.time_limit);
+            r.solve_flags = flags;
             const std::string combo = r.transcription + "/" + r.integrator + "/" + r.solver;
             r.label = where_label + " " + combo;
             r.slug = slug(p.name + (size.value.empty() ? "" : "-" + p.size_name + size.value) +

@@ -29,9 +29,10 @@ struct Run {
   int repeat = 0;  // 0-based
   std::filesystem::path config;
   std::vector<Assignment> sets;
-  double time_limit = 0;  // s of wall time
-  std::string label;      // "B1 N=100 ms/rk4/ipopt"
-  std::string slug;       // "B1-N100-ms-rk4-ipopt", the run directory's name
+  double time_limit = 0;                 // s of wall time
+  std::vector<std::string> solve_flags;  // belay solve's own flags, from the sweep's solve: section
+  std::string label;                     // "B1 N=100 ms/rk4/ipopt"
+  std::string slug;                      // "B1-N100-ms-rk4-ipopt", the run directory's name
 };
 
 struct ProblemInfo {
@@ -53,6 +54,10 @@ struct Sweep {
 // reason the input could have shown. Errors are config::ConfigError with file:line:column and the
 // key; errors in a problem config reached through a run name the run.
 Sweep load_sweep(const std::filesystem::path& file, plugin::Registry& registry);
+
+// The command line of a run: `EXE solve CONFIG FLAGS... --set ... -o OUT_DIR`.
+std::vector<std::string> solve_command(const std::string& exe, const Run& run,
+                                       const std::filesystem::path& out_dir);
 
 // The value of a node as YAML flow text, which parses back to the same document (used for --set).
 std::string flow_yaml(const config::Node& node);
