@@ -72,7 +72,7 @@ struct RiccatiSolver::Step {
   MatrixXd Z, Y, C, T, K;   // nv x nz, nv x nx, nz x nz (lower), nz x nx, nv x nx
   VectorXd r, d, dt, y, w, t, kv, gv, z, mu;  // right-hand-side pieces (nv or mmax)
   VectorXd rs;       // row scales: row i of [Du Dx] enters the LU divided by its largest entry
-  VectorXd up, own;  // lu()'s row maxima of the remaining control part and of the whole row
+  VectorXd up, own;  // lu()'s row maxima of the remaining control part and of the state part
 
   // Stage data (unused by the stage-0 problem): cost-to-go V(x~) = 1/2 x~'P x~ + pv'x~ on the
   // pushed rows Γ x~ + γ = 0 (Γ = the last rows of E's x part, γ = the last entries of dt).
