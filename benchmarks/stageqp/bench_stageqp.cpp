@@ -167,7 +167,8 @@ void run(const Row& row, double budget) {
   QpSolution s = make_solution(qp);
   const FactorInfo info = r.factor(qp);
   if (info.inertia != Inertia::correct) {
-    std::printf("| %s | factor failed: %s |\n", row.name.c_str(), info.notes.c_str());
+    std::printf("| %s | factor failed: %.*s |\n", row.name.c_str(),
+                static_cast<int>(info.notes.size()), info.notes.data());
     return;
   }
   const double tf = time_per_call([&] { r.factor(qp); }, budget);

@@ -4,137 +4,26 @@
 #include <cstdlib>
 #include <new>
 #include <random>
+#include <string>
 #include <vector>
 
 #include <catch2/catch.hpp>
 
 #include "belay/stageqp/riccati.hpp"
 #include "random_qp.hpp"
-
-// GCC sees new's malloc and delete's free inlined into the same caller and warns of a mismatch
-// that the replacement makes consistent.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#endif
-
-namespace {
-bool counting = false;
-long allocations = 0;
-void note() {
-  if (counting) ++allocations;
-}
-}  // namespace
-
-void* operator new(std::size_t n) {
-  note();
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) {
-  return operator new(n);
-}
-void* operator new(std::size_t n, std::align_val_t a) {
-  note();
-  if (void* p =
-          std::aligned_alloc(static_cast<std::size_t>(a), (n + static_cast<std::size_t>(a) - 1) &
-                                                              ~(static_cast<std::size_t>(a) - 1)))
-    return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n, std::align_val_t a) {
-  return operator new(n, a);
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
-  std::free(p);
-}
-
-// malloc's family, forwarded to glibc's own. Not under a sanitizer, which owns malloc: there only
-// operator new is counted.
-#if defined(__SANITIZE_ADDRESS__)
-#define STAGEQP_COUNT_MALLOC 0
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define STAGEQP_COUNT_MALLOC 0
-#endif
-#endif
-#ifndef STAGEQP_COUNT_MALLOC
-#define STAGEQP_COUNT_MALLOC 1
-#endif
-#if STAGEQP_COUNT_MALLOC
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void* __libc_memalign(std::size_t, std::size_t);
-void* malloc(std::size_t n) {
-  note();
-  return __libc_malloc(n);
-}
-void* calloc(std::size_t n, std::size_t s) {
-  note();
-  return __libc_calloc(n, s);
-}
-void* realloc(void* p, std::size_t n) {
-  note();
-  return __libc_realloc(p, n);
-}
-void* aligned_alloc(std::size_t a, std::size_t n) {
-  note();
-  return __libc_memalign(a, n);
-}
-void* memalign(std::size_t a, std::size_t n) {
-  note();
-  return __libc_memalign(a, n);
-}
-int posix_memalign(void** p, std::size_t a, std::size_t n) {
-  note();
-  *p = __libc_memalign(a, n);
-  return *p ? 0 : 12;  // ENOMEM
-}
-}
-#endif
+// Last: its malloc replacements must follow the system headers' declarations (mm_malloc.h).
+#include "../support/counting_alloc.hpp"
 
 using namespace belay::stageqp;
 using stageqp_test::random_qp;
 using stageqp_test::uniform_dims;
 
-namespace {
-// Allocations made by f().
-template <class F>
-long count(F&& f) {
-  allocations = 0;
-  counting = true;
-  f();
-  counting = false;
-  return allocations;
-}
-}  // namespace
+using belay_test::count;
 
 TEST_CASE("the allocation counter sees new and malloc", "[stageqp][alloc]") {
   CHECK(count([] { std::vector<double> v(100); }) >= 1);
   CHECK(count([] { Eigen::MatrixXd m(20, 20); }) >= 1);
-#if STAGEQP_COUNT_MALLOC
+#if BELAY_TEST_COUNT_MALLOC
   CHECK(count([] { std::free(std::malloc(64)); }) == 1);
 #endif
 }
@@ -183,4 +72,21 @@ TEST_CASE("RiccatiSolver::factor and solve do not allocate", "[stageqp][alloc]")
     for (int rep = 0; rep < 3; ++rep) kkt_residual_rhs(qp, s, rq);
   });
   CHECK(nr == 0);
+}
+
+TEST_CASE("RiccatiSolver::factor does not allocate when it fails either", "[stageqp][alloc]") {
+  // An inertia correction factors several times per iteration, and most of those fail: the
+  // failure's notes point into the solver instead of being a new string each time.
+  StageQp qp = random_qp(uniform_dims(8, 4, 2, 1, 0), 0, 11);
+  qp[3].H.topLeftCorner(4, 4) -= 100.0 * Eigen::MatrixXd::Identity(4, 4);  // not convex
+  RiccatiSolver solver(qp);
+  REQUIRE(solver.factor(qp).inertia == Inertia::not_positive_definite);
+  FactorInfo info;
+  const long n = count([&] {
+    for (int rep = 0; rep < 3; ++rep) info = solver.factor(qp);
+  });
+  CHECK(n == 0);
+  CHECK(info.inertia == Inertia::not_positive_definite);
+  CHECK(info.stage >= 0);
+  CHECK(std::string(info.notes).find("riccati: stage " + std::to_string(info.stage) + ": ") == 0);
 }

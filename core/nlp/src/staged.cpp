@@ -456,7 +456,7 @@ int StagedProblem::set_threads(int n) {
   return n;
 }
 
-void StagedProblem::parallel(int n, const std::function<void(int, int, int)>& f) {
+void StagedProblem::parallel(int n, detail::FnRef<int, int, int> f) {
   const int t_n = n_threads();
   if (t_n == 1 || n < 2 * t_n) {
     f(0, 0, n);

@@ -252,7 +252,9 @@ bool StagedView::eval_hessians(std::span<const double> x, double sigma,
   p_->check_finalized("stage_structure()->eval_hessians");
   check_sizes(blocks);
   if (!p_->has_hessian_) return false;
-  std::vector<char> stage_ok(stages_.size(), 1);
+  // (A buffer of this thread's: this runs at every iteration and must not allocate.)
+  thread_local std::vector<char> stage_ok;
+  stage_ok.assign(stages_.size(), 1);
   p_->parallel(n_stages(), [&](int t, int begin, int end) {
     StagedProblem::Scratch& sc = p_->scratch_[static_cast<std::size_t>(t)];
     for (int k = begin; k < end; ++k)

@@ -7,10 +7,11 @@
 #pragma once
 
 #include <condition_variable>
-#include <functional>
 #include <mutex>
 #include <thread>
 #include <vector>
+
+#include "belay/nlp/staged.hpp"
 
 namespace belay::nlp::detail {
 
@@ -30,7 +31,8 @@ class Workers {
   Workers(const Workers&) = delete;
   Workers& operator=(const Workers&) = delete;
 
-  void run(const std::function<void(int)>& f) {
+  // f is referenced, not copied (no allocation per call); it lives until run() returns.
+  void run(FnRef<int> f) {
     {
       std::lock_guard lock(m_);
       job_ = &f;
@@ -48,7 +50,7 @@ class Workers {
   void loop(int t) {
     unsigned long seen = 0;
     for (;;) {
-      const std::function<void(int)>* job = nullptr;
+      const FnRef<int>* job = nullptr;
       {
         std::unique_lock lock(m_);
         wake_.wait(lock, [&] { return stop_ || generation_ != seen; });
@@ -66,7 +68,7 @@ class Workers {
   std::vector<std::thread> threads_;
   std::mutex m_;
   std::condition_variable wake_, done_;
-  const std::function<void(int)>* job_ = nullptr;
+  const FnRef<int>* job_ = nullptr;
   int pending_ = 0;
   unsigned long generation_ = 0;
   bool stop_ = false;

@@ -129,11 +129,13 @@ FactorInfo DenseKktSolver::factor(const StageQp& qp) {
                              ", " + std::to_string(m_) + ", 0)";
   if (row_rank_ < m_) {
     info.inertia = Inertia::rank_deficient;
-    info.notes = "dense: the rows have rank " + std::to_string(row_rank_) + " < " +
-                 std::to_string(m_) + counts;
+    notes_ = "dense: the rows have rank " + std::to_string(row_rank_) + " < " + std::to_string(m_) +
+             counts;
+    info.notes = notes_;
   } else if (inertia_.positive != n_ || inertia_.negative != m_ || inertia_.zero != 0) {
     info.inertia = Inertia::not_positive_definite;
-    info.notes = "dense: H is not positive definite on the rows' null space" + counts;
+    notes_ = "dense: H is not positive definite on the rows' null space" + counts;
+    info.notes = notes_;
   } else {
     factored_ = true;
   }

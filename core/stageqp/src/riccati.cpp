@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -439,7 +440,9 @@ FactorInfo RiccatiSolver::fail(Inertia what, int k, const char* why) {
   FactorInfo info;
   info.inertia = what;
   info.stage = k;
-  info.notes = std::string("riccati: stage ") + std::to_string(k) + ": " + why;
+  const int n = std::snprintf(notes_.data(), notes_.size(), "riccati: stage %d: %s", k, why);
+  info.notes = std::string_view(notes_.data(),
+                                static_cast<std::size_t>(std::clamp<int>(n, 0, notes_.size() - 1)));
   return info;
 }
 

@@ -102,7 +102,8 @@ bool Method::eval_derivatives() {
   grad_.resize(n_);
   if (!p_.eval_grad_f(cs(x_), ms(grad_))) return false;
   const auto t0 = std::chrono::steady_clock::now();
-  VectorXd lam = dg_.cwiseProduct(y_);
+  VectorXd& lam = lam_;
+  lam = dg_.cwiseProduct(y_);
   const bool ok =
       s_.eval_jacobians(cs(x_), blocks_) && s_.eval_hessians(cs(x_), df_, cs(lam), blocks_);
   stage_eval_time_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -297,7 +298,8 @@ void Method::build_condensed(bool with_hessian_terms) {
 // second-order correction of it): the primal step (dx, ds) and the new multipliers yplus.
 void Method::solve_direction(const VectorXd& rhs_c, VectorXd& dx, VectorXd& ds, VectorXd& yplus) {
   // grad phi_s per slack, and the linear terms of condensed rows.
-  VectorXd gphis(ms_);
+  VectorXd& gphis = gphis_;
+  gphis.resize(ms_);
   for (int j = 0; j < ms_; ++j) {
     double gp = 0;
     if (has_sl_[z(j)]) gp -= mu_ / (s_slk_[j] - sl_[j]);
@@ -329,12 +331,12 @@ void Method::solve_direction(const VectorXd& rhs_c, VectorXd& dx, VectorXd& ds, 
     const double coarse = ro.rank_tol;
     ro.rank_tol = std::max(1e-14, coarse * 1e-2);
     ric->set_options(ro);
-    saved_ = *sol_;
+    sys(shape_).saved = *sol_;
     if (ric->factor(*qp_).inertia != stageqp::Inertia::correct) {
       ro.rank_tol = coarse;
       ric->set_options(ro);
       ric->factor(*qp_);  // for the second-order corrections' solves
-      *sol_ = saved_;
+      *sol_ = sys(shape_).saved;
       ++rank_futile_;
       break;
     }
@@ -343,7 +345,7 @@ void Method::solve_direction(const VectorXd& rhs_c, VectorXd& dx, VectorXd& ds, 
       ro.rank_tol = coarse;
       ric->set_options(ro);
       if (!(finer < res))
-        *sol_ = saved_;  // (the finer factorization serves the corrections)
+        *sol_ = sys(shape_).saved;  // (the finer factorization serves the corrections)
       else
         res = finer;
       ++rank_futile_;
@@ -368,7 +370,8 @@ void Method::solve_direction(const VectorXd& rhs_c, VectorXd& dx, VectorXd& ds, 
   fixed_mult_.assign(z(n_), 0.0);
   map_->extract(*sol_, cs(dg_), shape_, ms(dx), ms(yplus), fixed_mult_);
   // Condensed rows: their slack steps and multipliers from J dx.
-  VectorXd jdx(m_);
+  VectorXd& jdx = jdx_;
+  jdx.resize(m_);
   map_->jacobian_times(blocks_, cs(dx), ms(jdx));
   ds.resize(ms_);
   for (int j = 0; j < ms_; ++j) {
@@ -466,10 +469,6 @@ double Method::solve_refined() {
   System& sy = sys(shape_);
   stageqp::StageQp& rq = sy.rq;
   stageqp::QpSolution& corr = sy.corr;
-  if (rq.n_stages() != qp_->n_stages()) {
-    rq = map_->make_qp(shape_);
-    corr = stageqp::make_solution(rq);
-  }
   auto max_rhs = [](const stageqp::StageQp& q) {
     double v = 0;
     for (int k = 0; k < q.n_stages(); ++k)
@@ -489,16 +488,17 @@ double Method::solve_refined() {
   for (int it = 0; it < o_.max_refinement_steps && (res > floor || it < o_.min_refinement_steps);
        ++it) {
     kkt_->solve(rq, corr);
-    trial_ = *sol_;
-    add(trial_.x, corr.x);
-    add(trial_.u, corr.u);
-    add(trial_.lambda, corr.lambda);
-    add(trial_.nu, corr.nu);
-    trial_.p += corr.p;
-    stageqp::kkt_residual_rhs(*qp_, trial_, rq);
+    stageqp::QpSolution& trial = sy.trial;
+    trial = *sol_;
+    add(trial.x, corr.x);
+    add(trial.u, corr.u);
+    add(trial.lambda, corr.lambda);
+    add(trial.nu, corr.nu);
+    trial.p += corr.p;
+    stageqp::kkt_residual_rhs(*qp_, trial, rq);
     const double next = max_rhs(rq);
     if (!(next < 0.9 * res)) break;
-    std::swap(*sol_, trial_);
+    std::swap(*sol_, trial);
     res = next;
   }
   return res / (1 + max_rhs(*qp_));
@@ -546,6 +546,9 @@ void Method::select_qp(Shape shape) {
     sy.qp = map_->make_qp(shape);
     sy.sol = stageqp::make_solution(sy.qp);
     sy.kkt = make_kkt(sy.qp);
+    // Refinement's buffers too, so that no later iteration makes them.
+    sy.rq = map_->make_qp(shape);
+    sy.corr = sy.trial = sy.saved = sy.sol;
   }
   qp_ = &sy.qp;
   kkt_ = sy.kkt.get();
@@ -607,7 +610,7 @@ bool Method::factor_inertia_corrected() {
     use(true);
     ++n_delta_c_;
     if (regularization_notes_.empty())
-      regularization_notes_ = "iteration " + std::to_string(iter_) + ": " + info.notes;
+      regularization_notes_ = "iteration " + std::to_string(iter_) + ": " + std::string(info.notes);
     info = factor();
     if (info.inertia == stageqp::Inertia::correct) return true;
   }
@@ -618,7 +621,9 @@ bool Method::factor_inertia_corrected() {
     info = factor();
     if (o_.print_level >= 8)
       say("  factor: delta_w " + std::to_string(delta_w_) + " delta_c " + std::to_string(delta_c_) +
-          ": " + (info.inertia == stageqp::Inertia::correct ? std::string("correct") : info.notes) +
+          ": " +
+          (info.inertia == stageqp::Inertia::correct ? std::string("correct")
+                                                     : std::string(info.notes)) +
           "\n");
     if (info.inertia == stageqp::Inertia::correct) {
       delta_w_last_ = delta_w_;
@@ -628,7 +633,8 @@ bool Method::factor_inertia_corrected() {
       delta_c_ =
           o_.jacobian_regularization_value * std::pow(mu_, o_.jacobian_regularization_exponent);
       if (regularization_notes_.empty())
-        regularization_notes_ = "iteration " + std::to_string(iter_) + ": " + info.notes;
+        regularization_notes_ =
+            "iteration " + std::to_string(iter_) + ": " + std::string(info.notes);
       use(true);
       ++n_delta_c_;
       continue;
@@ -698,8 +704,9 @@ double Method::dual_fraction_to_boundary(const VectorXd& dzl, const VectorXd& dz
 Method::Errors Method::errors(double mu) {
   Errors e;
   // Dual infeasibility: grad f + J' lambda - z_L + z_U (free variables), -y - v_L + v_U (slacks).
-  VectorXd lam = dg_.cwiseProduct(y_);
-  VectorXd jty(n_);
+  VectorXd &lam = lam_, &jty = jty_;
+  lam = dg_.cwiseProduct(y_);
+  jty.resize(n_);
   map_->jacobian_transpose_times(blocks_, cs(lam), ms(jty));
   double dual = 0, dual_u = 0;
   for (int j = 0; j < n_; ++j) {
@@ -818,6 +825,11 @@ Method::SavedPoint Method::current_point() const {
   return {x_, s_slk_, y_, zl_, zu_, vl_, vu_, g_, c_, f_, iter_};
 }
 
+void Method::save_point(SavedPoint& a) const {
+  a.x = x_, a.s = s_slk_, a.y = y_, a.zl = zl_, a.zu = zu_, a.vl = vl_, a.vu = vu_;
+  a.g = g_, a.c = c_, a.f = f_, a.iter = iter_;
+}
+
 void Method::restore_point(const SavedPoint& a) {
   x_ = a.x, s_slk_ = a.s, y_ = a.y, zl_ = a.zl, zu_ = a.zu, vl_ = a.vl, vu_ = a.vu;
   g_ = a.g, c_ = a.c, f_ = a.f;
@@ -866,9 +878,10 @@ bool Method::soft_restoration_step(bool& original) {
   original = false;
   const double alpha = std::min(fraction_to_boundary(dx_, ds_, tau_),
                                 dual_fraction_to_boundary(dzl_, dzu_, dvl_, dvu_, tau_));
-  const VectorXd xt = x_ + alpha * dx_, st = s_slk_ + alpha * ds_;
+  VectorXd &xt = trial_x_, &st = trial_s_, &gt = trial_g_, &ct = trial_c_;
+  xt = x_ + alpha * dx_;
+  st = s_slk_ + alpha * ds_;
   double ft = 0;
-  VectorXd gt, ct;
   if (!eval_values(xt, ft, gt)) return false;
   residual(gt, st, ct);
   const double th = theta(ct), ph = barrier(ft, xt, st);
@@ -881,7 +894,8 @@ bool Method::soft_restoration_step(bool& original) {
     return true;
   }
   const double before = primal_dual_error(mu_);
-  const SavedPoint keep = current_point();
+  SavedPoint& keep = soft_keep_;
+  save_point(keep);
   take_trial(xt, st, ft, gt, ct, alpha, alpha, dx_, ds_, yplus_, dzl_, dzu_, dvl_, dvu_);
   if (eval_derivatives() &&
       primal_dual_error(mu_) <= o_.soft_resto_pderror_reduction_factor * before) {
@@ -907,7 +921,9 @@ bool Method::line_search() {
   }
   const double alpha_max = fraction_to_boundary(dx_, ds_, tau_);
   const double alpha_du = dual_fraction_to_boundary(dzl_, dzu_, dvl_, dvu_, tau_);
-  VectorXd xt, st, gt, ct;
+  // The trial point, in the method's buffers (line_search() hands over to backtrack() only after
+  // its own trials).
+  VectorXd &xt = trial_x_, &st = trial_s_, &gt = trial_g_, &ct = trial_c_;
   double ft = 0;
   auto take = [&](auto&&... step) { take_trial(xt, st, ft, gt, ct, step...); };
   // A tiny step (round-off level in every variable) is taken whole: the barrier problem is solved
@@ -994,7 +1010,9 @@ bool Method::line_search() {
 }
 
 bool Method::backtrack(double alpha_max, double alpha_du, bool skip_first) {
-  VectorXd xt, st, gt, ct;
+  // The trial point, in the method's buffers (line_search() hands over to backtrack() only after
+  // its own trials).
+  VectorXd &xt = trial_x_, &st = trial_s_, &gt = trial_g_, &ct = trial_c_;
   double ft = 0;
   auto take = [&](auto&&... step) { take_trial(xt, st, ft, gt, ct, step...); };
   // The smallest step before restoration (Ipopt's alpha_min, eq. 23).
@@ -1026,7 +1044,9 @@ bool Method::backtrack(double alpha_max, double alpha_du, bool skip_first) {
         }
         // Second-order corrections at the first trial point.
         if (first && th >= theta_cur_ && o_.max_soc > 0) {
-          VectorXd csoc = alpha * c_ + ct, dxs, dss, yps, dzl, dzu, dvl, dvu;
+          VectorXd &csoc = soc_.c, &dxs = soc_.dx, &dss = soc_.ds, &yps = soc_.yplus,
+                   &dzl = soc_.dzl, &dzu = soc_.dzu, &dvl = soc_.dvl, &dvu = soc_.dvu;
+          csoc = alpha * c_ + ct;
           double theta_old = th;
           for (int p = 0; p < o_.max_soc; ++p) {
             solve_direction(csoc, dxs, dss, yps);
@@ -1244,8 +1264,23 @@ void Method::least_squares_multipliers(double max_norm) {
 
 // ------------------------------------------------------------------------------------------------
 
+// The vectors an iteration reuses, sized once (an iteration allocates nothing; the Newton system
+// of a shape is made the first time the method needs it, in select_qp()).
+void Method::size_buffers() {
+  for (VectorXd* v : {&trial_x_, &jty_, &soc_.dx, &soc_.dzl, &soc_.dzu}) v->resize(n_);
+  for (VectorXd* v : {&trial_g_, &trial_c_, &lam_, &jdx_, &soc_.c, &soc_.yplus}) v->resize(m_);
+  for (VectorXd* v : {&trial_s_, &gphis_, &soc_.ds, &soc_.dvl, &soc_.dvu}) v->resize(ms_);
+  for (SavedPoint* p : {&acceptable_point_, &soft_keep_}) {
+    for (VectorXd* v : {&p->x, &p->zl, &p->zu}) v->resize(n_);
+    for (VectorXd* v : {&p->y, &p->g, &p->c}) v->resize(m_);
+    for (VectorXd* v : {&p->s, &p->vl, &p->vu}) v->resize(ms_);
+  }
+  filter_.reserve(256);
+}
+
 nlp::Result Method::run(const nlp::Point* warm) {
   classify();
+  size_buffers();
   init_point(warm);
   if (!eval_values(x_, f_, g_))
     throw std::runtime_error("the objective or the rows cannot be evaluated at the starting point");
@@ -1283,7 +1318,7 @@ nlp::Result Method::run(const nlp::Point* warm) {
         return finish("Solved_To_Acceptable_Level", true, true);
       // Ipopt's backup: the last acceptable iterate, for a restoration phase called later at an
       // almost feasible point.
-      acceptable_point_ = current_point();
+      save_point(acceptable_point_);
     } else {
       acceptable_count_ = 0;
     }

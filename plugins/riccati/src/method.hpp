@@ -53,6 +53,7 @@ class Method {
   // ---- setup ----
   std::unique_ptr<stageqp::KktSolver> make_kkt(const stageqp::StageQp& shape) const;
   void classify();
+  void size_buffers();
   void init_point(const nlp::Point* warm);
   void compute_scaling();
   void init_slacks_and_multipliers(const nlp::Point* warm);
@@ -99,6 +100,7 @@ class Method {
   double primal_dual_error(double mu) const;
   struct SavedPoint;
   SavedPoint current_point() const;
+  void save_point(SavedPoint& into) const;  // current_point() into existing buffers
   void restore_point(const SavedPoint& p);
   nlp::Result finish_at_acceptable_point(const std::string& why);
   bool backtrack(double alpha_max, double alpha_du, bool skip_first);
@@ -161,10 +163,11 @@ class Method {
     stageqp::QpSolution sol;
     stageqp::StageQp rq;  // residuals for iterative refinement
     stageqp::QpSolution corr;
+    stageqp::QpSolution trial;  // a refinement step's candidate (this shape's sizes)
+    stageqp::QpSolution saved;  // a solve's solution while a finer rank_tol is tried
   };
   System sys_[3];
   System& sys(Shape s) { return sys_[static_cast<int>(s)]; }
-  stageqp::QpSolution trial_;
 
   // Iterate.
   VectorXd x_, s_slk_, y_, zl_, zu_, vl_, vu_;
@@ -183,6 +186,13 @@ class Method {
   stageqp::QpSolution* sol_ = nullptr;
   // Direction.
   VectorXd dx_, ds_, yplus_, dzl_, dzu_, dvl_, dvu_;
+  // Buffers that an iteration reuses instead of allocating (sized on first use): the line
+  // search's trial point, a second-order correction's right-hand side and step, and scratch.
+  VectorXd trial_x_, trial_s_, trial_g_, trial_c_;
+  struct {
+    VectorXd c, dx, ds, yplus, dzl, dzu, dvl, dvu;
+  } soc_;
+  VectorXd lam_, jty_, gphis_, jdx_;
   // Line search state.
   std::vector<std::pair<double, double>> filter_;
   double theta_max_ = inf, theta_min_ = 0;
@@ -211,6 +221,7 @@ class Method {
   int acceptable_count_ = 0;
   bool current_acceptable_ = false;   // the iterate passed the acceptable tests this iteration
   SavedPoint acceptable_point_;       // the last acceptable iterate
+  SavedPoint soft_keep_;              // the iterate a soft restoration step may return to
   bool in_soft_resto_ = false;        // in Ipopt's soft restoration phase
   bool derivatives_current_ = false;  // eval_derivatives() already ran at this iterate
   int soft_resto_count_ = 0;
@@ -223,8 +234,7 @@ class Method {
   int rank_futile_ = 0;                         // finer rank_tol trials in a row that did not help
   int n_solves_ = 0, n_inaccurate_solves_ = 0;  // Newton solves; those left above 1e-8
   double worst_residual_ = 0;                   // their largest relative residual
-  stageqp::QpSolution saved_;  // a solve's solution while a finer rank_tol is tried
-  int n_emergency_ = 0;        // directions that could not be computed (restoration instead)
+  int n_emergency_ = 0;  // directions that could not be computed (restoration instead)
 };
 
 }  // namespace belay::riccati::detail

@@ -1,5 +1,6 @@
 #include "stage_map.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -55,6 +56,18 @@ StageMap::StageMap(nlp::StageStructure& s, std::vector<RowKind> row_kind, std::v
       if (fixed_[z(st.wvar[w])]) st.fixed_w.push_back(static_cast<int>(w));
     }
   }
+  Eigen::Index nv = 0, nrow = 0, nc = 0, ncol = 0;
+  for (const Stage& st : stages_) {
+    const nlp::StageInfo& in = st.info;
+    nv = std::max<Eigen::Index>(nv, in.nv());
+    nrow = std::max<Eigen::Index>({nrow, in.nx_next, static_cast<Eigen::Index>(in.rows.size())});
+    nc = std::max<Eigen::Index>(nc, static_cast<Eigen::Index>(in.rows.size()));
+    ncol = std::max<Eigen::Index>(ncol, static_cast<Eigen::Index>(st.wvar.size()) + in.nx_next);
+  }
+  vk_.resize(nv);
+  rows_.resize(nrow);
+  rows2_.resize(nrow);
+  jw_.resize(nc, ncol);
 }
 
 // The relaxed shape's extra controls r_k (one per dynamics row), and where a w column (the NLP's
@@ -120,20 +133,20 @@ void StageMap::assemble_matrices(const std::vector<nlp::StageBlocks>& blocks, co
     // Condensed rows: (s_i J_i)' weight_i (s_i J_i) over w, as one rank-r update.
     const int nc = static_cast<int>(st.ineq_pos.size() + (soft ? st.eq_pos.size() : 0));
     if (nc > 0) {
-      jw_.resize(nc, nw + nr);
-      if (in.np != np_ || nr > 0) jw_.setZero();
+      auto jw = jw_.topLeftCorner(nc, nw + nr);  // (sized for the largest stage)
+      if (in.np != np_ || nr > 0) jw.setZero();
       int r = 0;
       auto add = [&](int pos) {
         const int row = in.rows[z(pos)];
         const double wgt = c.row_weight[z(row)] * c.row_scale[z(row)] * c.row_scale[z(row)];
-        copy_w_cols(in, b.g_jacobian.row(pos), jw_.row(r));
-        jw_.row(r) *= std::sqrt(wgt);
+        copy_w_cols(in, b.g_jacobian.row(pos), jw.row(r));
+        jw.row(r) *= std::sqrt(wgt);
         ++r;
       };
       for (int pos : st.ineq_pos) add(pos);
       if (soft)
         for (int pos : st.eq_pos) add(pos);
-      q.H.selfadjointView<Eigen::Lower>().rankUpdate(jw_.transpose());
+      q.H.selfadjointView<Eigen::Lower>().rankUpdate(jw.transpose());
     }
     q.H.triangularView<Eigen::StrictlyUpper>() = q.H.transpose();
     // Dynamics, unscaled: the x_k, u_k and p columns of F_k - x_{k+1}.
@@ -224,21 +237,22 @@ void StageMap::extract(const stageqp::QpSolution& s, std::span<const double> row
 
 void StageMap::jacobian_times(const std::vector<nlp::StageBlocks>& blocks,
                               std::span<const double> v, std::span<double> out) const {
-  Eigen::VectorXd vk;
+  const nlp::Range par = s_.parameters();
   for (std::size_t k = 0; k < stages_.size(); ++k) {
     const nlp::StageInfo& in = stages_[k].info;
-    vk.resize(in.nv());
+    auto vk = vk_.head(in.nv());
     for (int j = 0; j < in.x.size; ++j) vk[in.col_x() + j] = v[z(in.x.offset + j)];
     for (int j = 0; j < in.u.size; ++j) vk[in.col_u() + j] = v[z(in.u.offset + j)];
     if (in.nx_next > 0) {
       const nlp::StageInfo& nx = stages_[k + 1].info;
       for (int j = 0; j < in.nx_next; ++j) vk[in.col_next() + j] = v[z(nx.x.offset + j)];
     }
-    const nlp::Range par = s_.parameters();
     for (int j = 0; j < in.np; ++j) vk[in.col_p() + j] = v[z(par.offset + j)];
-    const Eigen::VectorXd d = blocks[k].dynamics_jacobian * vk;
+    auto d = rows_.head(in.nx_next);
+    d.noalias() = blocks[k].dynamics_jacobian * vk;
     for (int i = 0; i < in.nx_next; ++i) out[z(in.dynamics_rows[z(i)])] = d[i];
-    const Eigen::VectorXd g = blocks[k].g_jacobian * vk;
+    auto g = rows_.head(static_cast<Eigen::Index>(in.rows.size()));
+    g.noalias() = blocks[k].g_jacobian * vk;
     for (std::size_t i = 0; i < in.rows.size(); ++i)
       out[z(in.rows[i])] = g[static_cast<Eigen::Index>(i)];
   }
@@ -247,16 +261,19 @@ void StageMap::jacobian_times(const std::vector<nlp::StageBlocks>& blocks,
 void StageMap::jacobian_transpose_times(const std::vector<nlp::StageBlocks>& blocks,
                                         std::span<const double> y, std::span<double> out) const {
   std::fill(out.begin(), out.end(), 0.0);
-  Eigen::VectorXd yd, yg, t;
   const nlp::Range par = s_.parameters();
   for (std::size_t k = 0; k < stages_.size(); ++k) {
     const nlp::StageInfo& in = stages_[k].info;
-    yd.resize(in.nx_next);
+    auto yd = rows_.head(in.nx_next);
     for (int i = 0; i < in.nx_next; ++i) yd[i] = y[z(in.dynamics_rows[z(i)])];
-    yg.resize(static_cast<Eigen::Index>(in.rows.size()));
+    auto yg = rows2_.head(static_cast<Eigen::Index>(in.rows.size()));
     for (std::size_t i = 0; i < in.rows.size(); ++i)
       yg[static_cast<Eigen::Index>(i)] = y[z(in.rows[i])];
-    t = blocks[k].dynamics_jacobian.transpose() * yd + blocks[k].g_jacobian.transpose() * yg;
+    // What Eigen makes of t = Jd' yd + Jg' yg (the first product, then the second added by the
+    // same kernel), into a buffer.
+    auto t = vk_.head(in.nv());
+    t.noalias() = blocks[k].dynamics_jacobian.transpose() * yd;
+    t.noalias() += blocks[k].g_jacobian.transpose() * yg;
     for (int j = 0; j < in.x.size; ++j) out[z(in.x.offset + j)] += t[in.col_x() + j];
     for (int j = 0; j < in.u.size; ++j) out[z(in.u.offset + j)] += t[in.col_u() + j];
     if (in.nx_next > 0) {

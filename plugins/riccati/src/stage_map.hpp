@@ -82,6 +82,9 @@ class StageMap {
   int n_ = 0, m_ = 0, np_ = 0;
   mutable bool checked_hessian_ = false;  // the Hessian's x_{k+1} columns checked once
   mutable Eigen::MatrixXd jw_;            // condensed rows of one stage (scratch)
+  // Scratch of jacobian_times and its transpose, sized in the constructor for the largest stage
+  // (a product runs several times per iteration and must not allocate).
+  mutable Eigen::VectorXd vk_, rows_, rows2_;
 };
 
 }  // namespace belay::riccati::detail

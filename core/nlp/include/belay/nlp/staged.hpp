@@ -35,6 +35,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "belay/nlp/problem.hpp"
@@ -46,7 +47,25 @@ namespace belay::nlp {
 class StagedView;
 namespace detail {
 class Workers;
-}
+
+// A non-owning reference to a callable f(args...), valid while the callable lives (for the
+// duration of one call). The evaluations run several times per solver iteration and must not
+// allocate; a std::function holding a lambda with three captures would, at every call.
+template <class... Args>
+class FnRef {
+ public:
+  template <class F>
+  requires(!std::is_same_v<std::remove_cvref_t<F>, FnRef>)
+      FnRef(F&& f)  // NOLINT(google-explicit-constructor): passed like a std::function
+      : obj_(const_cast<void*>(static_cast<const void*>(&f))),
+        call_([](void* o, Args... a) { (*static_cast<std::remove_reference_t<F>*>(o))(a...); }) {}
+  void operator()(Args... a) const { call_(obj_, a...); }
+
+ private:
+  void* obj_;
+  void (*call_)(void*, Args...);
+};
+}  // namespace detail
 
 class StagedProblem : public Problem {
  public:
@@ -187,7 +206,7 @@ class StagedProblem : public Problem {
                               double* dst = nullptr, double sigma = 0,
                               const double* lambda = nullptr) const;
   // Runs f(t, begin, end) over n_threads() contiguous ranges of [0, n) (serially if 1 thread).
-  void parallel(int n, const std::function<void(int, int, int)>& f);
+  void parallel(int n, detail::FnRef<int, int, int> f);
   int n_threads() const { return static_cast<int>(scratch_.size()); }
   void finalize_function_block(Stage& s);
   void check_finalized(const char* what) const;

@@ -16,6 +16,7 @@
 #pragma once
 
 #include <optional>
+#include <string>
 
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
@@ -64,6 +65,7 @@ class DenseKktSolver final : public KktSolver {
   InertiaCount inertia_;
   int row_rank_ = 0;
   bool factored_ = false;
+  std::string notes_;  // the last failure's FactorInfo::notes
 };
 
 }  // namespace belay::stageqp

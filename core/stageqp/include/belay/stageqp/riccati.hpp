@@ -29,10 +29,11 @@
 // singular, factor() falls back to the recursion with the rows pushed back, and its verdict
 // stands. docs/stageqp.md, "Accuracy with terminal rows".
 //
-// All memory is sized in the constructor: factor() and solve() do not allocate (tested), except
-// for FactorInfo::notes when factor() fails.
+// All memory is sized in the constructor: factor() and solve() do not allocate (tested), also
+// when factor() fails.
 #pragma once
 
+#include <array>
 #include <memory>
 #include <vector>
 
@@ -93,7 +94,8 @@ class RiccatiSolver final : public KktSolver {
   std::vector<Step> st_;     // one per stage, then the stage-0 problem on x~_0
   std::unique_ptr<Work> w_;  // temporaries shared by the stages
   bool factored_ = false;
-  int border_ = 0;  // rows of the last stage kept as a border by the last factor()
+  int border_ = 0;                 // rows of the last stage kept as a border by the last factor()
+  std::array<char, 160> notes_{};  // the last failure's FactorInfo::notes
 };
 
 }  // namespace belay::stageqp

@@ -33,6 +33,7 @@
 
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
@@ -97,8 +98,11 @@ enum class Inertia {
 };
 struct FactorInfo {
   Inertia inertia = Inertia::correct;
-  int stage = -1;     // the stage where the test failed, if it failed
-  std::string notes;  // for logs: what failed where (empty if correct)
+  int stage = -1;  // the stage where the test failed, if it failed
+  // For logs: what failed where (empty if correct). It points into the solver, valid until its
+  // next factor(): an inertia correction factors several times per iteration, and a message
+  // built per failure would allocate each time.
+  std::string_view notes;
 };
 
 // A KKT solver for one shape of StageQp; all its memory is sized at construction.
