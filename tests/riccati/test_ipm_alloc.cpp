@@ -70,16 +70,25 @@ TEST_CASE("the allocation counter sees the solver's setup", "[riccati][alloc]") 
 TEST_CASE("riccati solver: iterations do not allocate", "[riccati][alloc]") {
   // B1 (a fixed final state as the recursion's border), B3 (a free horizon: a global parameter;
   // a finer rank_tol tried after a residual), B4 (inequality rows condensed with slacks), the
-  // short rappelling jump (stage rows pushed back, inertia corrections, second-order corrections,
-  // the watchdog).
-  for (const char* file :
-       {"benchmarks/problems/cart_pole_n25.yaml", "benchmarks/problems/brachistochrone.yaml",
-        "benchmarks/problems/hanging_chain.yaml", "tests/cli/data/mini_jump_improved.yaml"}) {
+  // short rappelling jump (stage rows pushed back, inertia corrections, second-order
+  // corrections), and the first 60 iterations of the full jump (the watchdog at iteration 35;
+  // its first restoration phase, which makes that phase's Newton system, comes at 82).
+  struct Case {
+    const char* file;
+    nlp::OptionMap options;
+    bool converges;
+  };
+  const nlp::OptionMap jump{{"tol", 1e-3}, {"constr_viol_tol", 1e-3}, {"max_iter", 60L}};
+  for (const Case& c : {Case{"benchmarks/problems/cart_pole_n25.yaml", {}, true},
+                        Case{"benchmarks/problems/brachistochrone.yaml", {}, true},
+                        Case{"benchmarks/problems/hanging_chain.yaml", {}, true},
+                        Case{"tests/cli/data/mini_jump_improved.yaml", {}, true},
+                        Case{"examples/rappelling/jump_improved.yaml", jump, false}}) {
     nlp::Result r;
-    const std::vector<long> per = allocations_per_iteration(file, r);
-    INFO(file << ": " << r.stats.status << " in " << r.stats.iterations
-              << " iterations; allocations:" << listing(per));
-    CHECK(r.stats.success);
+    const std::vector<long> per = allocations_per_iteration(c.file, r, c.options);
+    INFO(c.file << ": " << r.stats.status << " in " << r.stats.iterations
+                << " iterations; allocations:" << listing(per));
+    CHECK(r.stats.success == c.converges);
     CHECK(r.stats.iterations > 5);
     // Iteration 0 is the setup, iteration 1 the first Newton step (some of the recursion's and
     // the line search's scratch is sized on first use); from then on nothing.

@@ -951,8 +951,13 @@ bool Method::line_search() {
       shortened_ >= o_.watchdog_shortened_iter_trigger) {
     in_watchdog_ = true;
     watchdog_trials_ = 0;
-    wd_ = {current_point(), dx_,      ds_, yplus_,    dzl_,     dzu_,   dvl_, dvu_, mu_, tau_,
-           theta_cur_,      phi_cur_, gd_, alpha_max, alpha_du, filter_};
+    // Into the snapshot's own buffers (same sizes every time: no allocation after the first).
+    save_point(wd_.point);
+    wd_.dx = dx_, wd_.ds = ds_, wd_.yplus = yplus_;
+    wd_.dzl = dzl_, wd_.dzu = dzu_, wd_.dvl = dvl_, wd_.dvu = dvu_;
+    wd_.mu = mu_, wd_.tau = tau_, wd_.theta = theta_cur_, wd_.phi = phi_cur_, wd_.gd = gd_;
+    wd_.alpha_max = alpha_max, wd_.alpha_du = alpha_du;
+    wd_.filter = filter_;
   }
   if (in_watchdog_) {
     // The trial point is judged against the watchdog's reference point.
@@ -1270,12 +1275,16 @@ void Method::size_buffers() {
   for (VectorXd* v : {&trial_x_, &jty_, &soc_.dx, &soc_.dzl, &soc_.dzu}) v->resize(n_);
   for (VectorXd* v : {&trial_g_, &trial_c_, &lam_, &jdx_, &soc_.c, &soc_.yplus}) v->resize(m_);
   for (VectorXd* v : {&trial_s_, &gphis_, &soc_.ds, &soc_.dvl, &soc_.dvu}) v->resize(ms_);
-  for (SavedPoint* p : {&acceptable_point_, &soft_keep_}) {
+  for (SavedPoint* p : {&acceptable_point_, &soft_keep_, &wd_.point}) {
     for (VectorXd* v : {&p->x, &p->zl, &p->zu}) v->resize(n_);
     for (VectorXd* v : {&p->y, &p->g, &p->c}) v->resize(m_);
     for (VectorXd* v : {&p->s, &p->vl, &p->vu}) v->resize(ms_);
   }
+  for (VectorXd* v : {&wd_.dx, &wd_.dzl, &wd_.dzu}) v->resize(n_);
+  wd_.yplus.resize(m_);
+  for (VectorXd* v : {&wd_.ds, &wd_.dvl, &wd_.dvu}) v->resize(ms_);
   filter_.reserve(256);
+  wd_.filter.reserve(256);
 }
 
 nlp::Result Method::run(const nlp::Point* warm) {
