@@ -5,6 +5,7 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <random>
 #include <string>
@@ -124,6 +125,15 @@ struct TempDir {
   }
 };
 
+// StagedProblem::set_parallel_threshold for one scope (it is process-wide).
+struct Threshold {
+  const double before = StagedProblem::parallel_threshold();
+  explicit Threshold(double seconds) { StagedProblem::set_parallel_threshold(seconds); }
+  ~Threshold() { StagedProblem::set_parallel_threshold(before); }
+  Threshold(const Threshold&) = delete;
+  Threshold& operator=(const Threshold&) = delete;
+};
+
 }  // namespace
 
 TEST_CASE("StagedProblem: evaluations on several threads equal one thread's, bitwise",
@@ -134,11 +144,17 @@ TEST_CASE("StagedProblem: evaluations on several threads equal one thread's, bit
   const auto lambda = random_vector(static_cast<std::size_t>(p.n_con()), 6);
   REQUIRE(p.set_threads(1) == 1);
   const Values one = evaluate(p, x, lambda);
-  for (int n : {2, 3, 7}) {
-    INFO(n << " threads");
-    REQUIRE(p.set_threads(n) == n);
-    for (int repeat = 0; repeat < 3; ++repeat) require_identical(evaluate(p, x, lambda), one);
+  // Every call split over the threads (threshold 0), calls split once they took 2e-4 s serially
+  // (the default: this small problem's calls mostly stay serial), none split.
+  for (double threshold : {0.0, 2e-4, 1e9}) {
+    const Threshold scope(threshold);
+    for (int n : {2, 3, 7}) {
+      INFO(n << " threads, threshold " << threshold << " s");
+      REQUIRE(p.set_threads(n) == n);
+      for (int repeat = 0; repeat < 3; ++repeat) require_identical(evaluate(p, x, lambda), one);
+    }
   }
+  const Threshold scope(0);
   // Back to one thread, and a problem too small to split (fewer stages than twice the threads).
   CHECK(p.set_threads(1) == 1);
   require_identical(evaluate(p, x, lambda), one);
@@ -152,6 +168,19 @@ TEST_CASE("StagedProblem: evaluations on several threads equal one thread's, bit
   // Out of range: clamped.
   CHECK(p.set_threads(0) == 1);
   CHECK(p.set_threads(1000) == 64);
+}
+
+TEST_CASE("StagedProblem: the parallel threshold", "[nlp][threads]") {
+  CHECK(StagedProblem::parallel_threshold() == 2e-4);  // the default
+  {
+    const Threshold scope(0.5);
+    CHECK(StagedProblem::parallel_threshold() == 0.5);
+  }
+  CHECK(StagedProblem::parallel_threshold() == 2e-4);
+  CHECK_THROWS_WITH(StagedProblem::set_parallel_threshold(-1),
+                    Catch::Contains("set_parallel_threshold") && Catch::Contains("-1"));
+  CHECK_THROWS(StagedProblem::set_parallel_threshold(std::nan("")));
+  CHECK(StagedProblem::parallel_threshold() == 2e-4);
 }
 
 TEST_CASE("StagedProblem: set_threads needs a finalized problem", "[nlp][threads]") {
@@ -178,7 +207,10 @@ TEST_CASE("StagedProblem::compile_native: native block functions give the interp
   CHECK(report.seconds >= 0);
   require_identical(evaluate(p, x, lambda), interpreted);
   REQUIRE(p.set_threads(3) == 3);
-  require_identical(evaluate(p, x, lambda), interpreted);
+  {
+    const Threshold split_every_call(0);
+    require_identical(evaluate(p, x, lambda), interpreted);
+  }
   // Nothing is left to compile a second time.
   CHECK(p.compile_native(opt).functions == 0);
 }

@@ -62,7 +62,8 @@ std::string listing(const std::vector<long>& per) {
 
 TEST_CASE("the allocation counter sees the solver's setup", "[riccati][alloc]") {
   nlp::Result r;
-  const std::vector<long> per = allocations_per_iteration("benchmarks/problems/cart_pole_n25.yaml", r);
+  const std::vector<long> per =
+      allocations_per_iteration("benchmarks/problems/cart_pole_n25.yaml", r);
   REQUIRE(!per.empty());
   CHECK(per[0] > 100);  // the problem's blocks, the stage QP, the recursion's buffers
 }

@@ -1,7 +1,8 @@
 // Counting replacements of global operator new and of malloc's family, for the tests that check
 // that a hot path does not allocate. Include it in exactly one translation unit of a test
-// executable of its own (the replacements are program-wide), after every other header, never under a sanitizer build's
-// tests of other kinds: AddressSanitizer owns malloc there, and only operator new is counted.
+// executable of its own (the replacements are program-wide), after every other header, never under
+// a sanitizer build's tests of other kinds: AddressSanitizer owns malloc there, and only operator
+// new is counted.
 //
 // belay_test::count(f) runs f() and returns the allocations it made; belay_test::counting and
 // belay_test::allocations allow counting across a longer stretch (pause it around code that may
@@ -114,7 +115,6 @@ int posix_memalign(void** p, std::size_t a, std::size_t n) {
 }
 }
 #endif
-
 
 namespace belay_test {
 // Allocations made by f().

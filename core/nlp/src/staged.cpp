@@ -456,10 +456,35 @@ int StagedProblem::set_threads(int n) {
   return n;
 }
 
-void StagedProblem::parallel(int n, detail::FnRef<int, int, int> f) {
+namespace {
+std::atomic<double> parallel_threshold_seconds{2e-4};
+}
+
+void StagedProblem::set_parallel_threshold(double seconds) {
+  if (!(seconds >= 0))
+    throw std::invalid_argument("StagedProblem::set_parallel_threshold: " +
+                                std::to_string(seconds) + " s is not a duration (>= 0)");
+  parallel_threshold_seconds = seconds;
+}
+
+double StagedProblem::parallel_threshold() {
+  return parallel_threshold_seconds;
+}
+
+void StagedProblem::parallel(Job job, int n, detail::FnRef<int, int, int> f) {
+  static_assert(static_cast<int>(Job::count) <= detail::Workers::max_jobs);
   const int t_n = n_threads();
   if (t_n == 1 || n < 2 * t_n) {
     f(0, 0, n);
+    return;
+  }
+  const int j = static_cast<int>(job);
+  const double threshold = parallel_threshold();
+  if (threshold > 0 && !workers_->pays(j)) {
+    const auto t0 = std::chrono::steady_clock::now();
+    f(0, 0, n);
+    workers_->ran_serially(
+        j, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), threshold);
     return;
   }
   workers_->run([&](int t) { f(t, n * t / t_n, n * (t + 1) / t_n); });
@@ -501,7 +526,7 @@ const double* StagedProblem::eval_instance(const Instance& in, Part part, std::s
 
 bool StagedProblem::eval_f(std::span<const double> x, double& f) {
   check_finalized("eval_f");
-  parallel(n_instances(), [&](int t, int begin, int end) {
+  parallel(Job::f, n_instances(), [&](int t, int begin, int end) {
     for (int i = begin; i < end; ++i) {
       const Instance& in = instances_[static_cast<std::size_t>(i)];
       if (blocks_[in.block].has_cost)
@@ -528,7 +553,7 @@ bool StagedProblem::eval_grad_f(std::span<const double> x, std::span<double> gra
 
 bool StagedProblem::eval_g(std::span<const double> x, std::span<double> g) {
   check_finalized("eval_g");
-  parallel(n_instances(), [&](int t, int begin, int end) {
+  parallel(Job::g, n_instances(), [&](int t, int begin, int end) {
     for (int i = begin; i < end; ++i) {
       const Instance& in = instances_[static_cast<std::size_t>(i)];
       if (blocks_[in.block].ng > 0)
@@ -542,7 +567,7 @@ bool StagedProblem::eval_jac_g(std::span<const double> x, std::span<double> valu
   check_finalized("eval_jac_g");
   std::fill(values.begin(), values.end(), 0.0);
   // Each Jacobian nonzero belongs to one instance (its row's), so the ranges write apart.
-  parallel(n_instances(), [&](int t, int begin, int end) {
+  parallel(Job::jac_g, n_instances(), [&](int t, int begin, int end) {
     for (int i = begin; i < end; ++i) {
       const Instance& in = instances_[static_cast<std::size_t>(i)];
       if (blocks_[in.block].ng == 0) continue;

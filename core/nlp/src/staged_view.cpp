@@ -196,7 +196,7 @@ void StagedView::check_sizes(const std::vector<StageBlocks>& blocks) const {
 bool StagedView::eval_values(std::span<const double> x, std::vector<StageBlocks>& blocks) {
   p_->check_finalized("stage_structure()->eval_values");
   check_sizes(blocks);
-  p_->parallel(n_stages(), [&](int t, int begin, int end) {
+  p_->parallel(StagedProblem::Job::stage_values, n_stages(), [&](int t, int begin, int end) {
     StagedProblem::Scratch& sc = p_->scratch_[static_cast<std::size_t>(t)];
     for (int k = begin; k < end; ++k) blocks[static_cast<std::size_t>(k)].cost = 0;
     for (const Placed& pl : placed_) {
@@ -217,7 +217,7 @@ bool StagedView::eval_values(std::span<const double> x, std::vector<StageBlocks>
 bool StagedView::eval_jacobians(std::span<const double> x, std::vector<StageBlocks>& blocks) {
   p_->check_finalized("stage_structure()->eval_jacobians");
   check_sizes(blocks);
-  p_->parallel(n_stages(), [&](int t, int begin, int end) {
+  p_->parallel(StagedProblem::Job::stage_jacobians, n_stages(), [&](int t, int begin, int end) {
     StagedProblem::Scratch& sc = p_->scratch_[static_cast<std::size_t>(t)];
     for (int k = begin; k < end; ++k) {
       StageBlocks& b = blocks[static_cast<std::size_t>(k)];
@@ -255,7 +255,7 @@ bool StagedView::eval_hessians(std::span<const double> x, double sigma,
   // (A buffer of this thread's: this runs at every iteration and must not allocate.)
   thread_local std::vector<char> stage_ok;
   stage_ok.assign(stages_.size(), 1);
-  p_->parallel(n_stages(), [&](int t, int begin, int end) {
+  p_->parallel(StagedProblem::Job::stage_hessians, n_stages(), [&](int t, int begin, int end) {
     StagedProblem::Scratch& sc = p_->scratch_[static_cast<std::size_t>(t)];
     for (int k = begin; k < end; ++k)
       for_each_hessian_block(k, blocks, [](auto&& H) { H.setZero(); });

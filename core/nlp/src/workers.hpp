@@ -6,6 +6,7 @@
 // f must not throw (evaluations report failure through non-finite values).
 #pragma once
 
+#include <array>
 #include <condition_variable>
 #include <mutex>
 #include <thread>
@@ -30,6 +31,14 @@ class Workers {
   }
   Workers(const Workers&) = delete;
   Workers& operator=(const Workers&) = delete;
+
+  // Whether a call of kind `job` is worth the threads: once it has run serially for at least
+  // StagedProblem::parallel_threshold().
+  static constexpr int max_jobs = 8;
+  bool pays(int job) const { return pays_[static_cast<std::size_t>(job)]; }
+  void ran_serially(int job, double seconds, double threshold) {
+    if (seconds >= threshold) pays_[static_cast<std::size_t>(job)] = true;
+  }
 
   // f is referenced, not copied (no allocation per call); it lives until run() returns.
   void run(FnRef<int> f) {
@@ -72,6 +81,7 @@ class Workers {
   int pending_ = 0;
   unsigned long generation_ = 0;
   bool stop_ = false;
+  std::array<bool, max_jobs> pays_{};
 };
 
 }  // namespace belay::nlp::detail

@@ -150,6 +150,11 @@ class StagedProblem : public Problem {
 
   // ---- nlp::Problem ----
   int set_threads(int n) override;  // 1 .. 64; returns the number used
+  // With several threads, a kind of evaluation is split over them only once a serial call of it
+  // has taken at least this long (process-wide; default 2e-4 s). Waking the threads costs tens of
+  // microseconds, which native code's short evaluations do not repay. 0 splits every call.
+  static void set_parallel_threshold(double seconds);
+  static double parallel_threshold();
   int n_var() const override { return n_var_; }
   int n_con() const override { return n_con_; }
   void bounds(std::span<double> x_lb, std::span<double> x_ub, std::span<double> g_lb,
@@ -206,7 +211,10 @@ class StagedProblem : public Problem {
                               double* dst = nullptr, double sigma = 0,
                               const double* lambda = nullptr) const;
   // Runs f(t, begin, end) over n_threads() contiguous ranges of [0, n) (serially if 1 thread).
-  void parallel(int n, detail::FnRef<int, int, int> f);
+  // Each kind of call (job) runs serially, timed, until it once takes parallel_threshold() or
+  // longer. Results do not depend on the choice (each range writes its own entries).
+  enum class Job { f, g, jac_g, stage_values, stage_jacobians, stage_hessians, count };
+  void parallel(Job job, int n, detail::FnRef<int, int, int> f);
   int n_threads() const { return static_cast<int>(scratch_.size()); }
   void finalize_function_block(Stage& s);
   void check_finalized(const char* what) const;
