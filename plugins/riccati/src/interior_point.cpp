@@ -821,10 +821,6 @@ void Method::accept_step(double alpha_pr, double alpha_du, const VectorXd& dx, c
   alpha_du_ = alpha_du;
 }
 
-Method::SavedPoint Method::current_point() const {
-  return {x_, s_slk_, y_, zl_, zu_, vl_, vu_, g_, c_, f_, iter_};
-}
-
 void Method::save_point(SavedPoint& a) const {
   a.x = x_, a.s = s_slk_, a.y = y_, a.zl = zl_, a.zu = zu_, a.vl = vl_, a.vu = vu_;
   a.g = g_, a.c = c_, a.f = f_, a.iter = iter_;

@@ -99,8 +99,7 @@ class Method {
   bool soft_restoration_step(bool& original);
   double primal_dual_error(double mu) const;
   struct SavedPoint;
-  SavedPoint current_point() const;
-  void save_point(SavedPoint& into) const;  // current_point() into existing buffers
+  void save_point(SavedPoint& into) const;  // the current iterate, into into's buffers
   void restore_point(const SavedPoint& p);
   nlp::Result finish_at_acceptable_point(const std::string& why);
   bool backtrack(double alpha_max, double alpha_du, bool skip_first);
