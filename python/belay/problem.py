@@ -144,6 +144,8 @@ class Problem:
         options: Optional[Mapping[str, Any]] = None,
         time_limit: float = 0,
         callback: Optional[Callable[[int, float, float, float], Optional[bool]]] = None,
+        threads: int = 1,
+        jit: bool = False,
     ) -> Result:
         """``belay solve``: returns the :class:`Result`, converged or not (see its ``status``).
 
@@ -153,7 +155,12 @@ class Problem:
           (merged over the config's when the plugin is the config's);
         - ``time_limit``: s of wall time, then the solve stops with status "time_limit";
         - ``callback(iteration, objective, inf_pr, inf_du)``: called once per iteration (with the
-          GIL); returning False stops the solve, an exception stops it and is raised here.
+          GIL); returning False stops the solve, an exception stops it and is raised here;
+        - ``threads``: the evaluations on that many threads (1 .. 64; ``belay solve --threads``);
+        - ``jit``: the NLP's functions compiled to native code first (``belay solve --jit``:
+          the system C compiler, objects cached under $BELAY_JIT_CACHE or ~/.cache/belay/jit;
+          the same results to the last bit). Once compiled, a Problem keeps its native code for
+          later solves.
 
         The GIL is released while the solver runs. A first Ctrl-C (SIGINT, or SIGTERM) stops the
         solve at the end of the current iteration and returns the last iterate with status
@@ -170,6 +177,7 @@ class Problem:
         solution = self._impl.solve(
             warm_text, warm_name, bool(warm_duals), solver,
             None if options is None else dict(options), float(time_limit), callback,
+            int(threads), bool(jit),
         )
         return Result(json.loads(solution.text()), _solution=solution)
 

@@ -229,14 +229,19 @@ class Problem {
   // end of the current iteration with the last iterate (status "interrupted" / "time_limit").
   // `callback(iteration, objective, inf_pr, inf_du)`, if not None, is called with the GIL held
   // once per iteration; False stops the solve, an exception stops it and propagates.
+  // `threads` and `jit` are belay solve's --threads and --jit: the evaluations on that many
+  // threads (1 .. 64), and the NLP's functions compiled to native code (once per Problem: the
+  // objects are cached, and a later solve reuses the compiled functions).
   std::shared_ptr<Solution> solve(const std::optional<std::string>& warm_text,
                                   const std::string& warm_name, bool warm_duals,
                                   const std::optional<std::string>& solver_name,
                                   py::handle solver_options, double time_limit,
-                                  const py::object& callback) {
+                                  const py::object& callback, int threads, bool jit) {
     if (!(time_limit >= 0) || !std::isfinite(time_limit))
       throw std::invalid_argument("time_limit must be a finite number of seconds >= 0, not " +
                                   std::to_string(time_limit));
+    if (threads < 1 || threads > 64)
+      throw std::invalid_argument("threads must be 1 .. 64, not " + std::to_string(threads));
     if (warm_duals && !warm_text) throw std::invalid_argument("warm_duals needs warm_start");
     auto sol = std::make_shared<Solution>();
     sol->state = state_;
@@ -256,6 +261,8 @@ class Problem {
       std::lock_guard lock(state_->mutex);
       auto& disc = state_->discretization();
       auto& nlp = disc.nlp();
+      if (jit) nlp.compile_native(sym::Function::JitOptions{});  // throws naming the block
+      nlp.set_threads(threads);
       std::optional<nlp::Point> warm;
       if (warm_doc) {
         try {
@@ -439,7 +446,7 @@ PYBIND11_MODULE(_belay, m) {
       .def("check", &Problem::check)
       .def("solve", &Problem::solve, py::arg("warm_text"), py::arg("warm_name"),
            py::arg("warm_duals"), py::arg("solver"), py::arg("options"), py::arg("time_limit"),
-           py::arg("callback"));
+           py::arg("callback"), py::arg("threads"), py::arg("jit"));
 
   m.def(
       "read_result", [](const std::string& path) { return run::read_result(path).dump(); },

@@ -149,3 +149,21 @@ def test_plugins_reports_refused_libraries(tmp_path):
     assert refused and "not a belay plugin" in refused[0]["reason"], listing["problems"]
     # The usable plugins are still there.
     assert any(p["name"] == "ipopt" for p in listing["plugins"])
+
+
+def test_threads_and_jit_give_the_same_solve(b3, tmp_path, monkeypatch):
+    # belay solve's --threads and --jit: the same iterates to the last bit.
+    monkeypatch.setenv("BELAY_JIT_CACHE", str(tmp_path / "jit"))
+    plain = belay.load(b3).solve()
+    p = belay.load(b3)
+    fast = p.solve(threads=2, jit=True)
+    assert fast.success
+    assert fast.stats["iterations"] == plain.stats["iterations"]
+    assert fast.objective == plain.objective
+    assert np.array_equal(fast.decision_vector, plain.decision_vector)
+    assert any((tmp_path / "jit").iterdir())  # the compiled objects
+    # A second solve of the same Problem reuses its native code (and may go back to 1 thread).
+    again = p.solve(threads=1, jit=True)
+    assert again.objective == plain.objective
+    with pytest.raises(ValueError, match="threads must be 1 .. 64, not 0"):
+        p.solve(threads=0)
