@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <random>
 #include <string>
 #include <tuple>
@@ -168,6 +169,27 @@ TEST_CASE("StagedProblem: evaluations on several threads equal one thread's, bit
   // Out of range: clamped.
   CHECK(p.set_threads(0) == 1);
   CHECK(p.set_threads(1000) == 64);
+}
+
+TEST_CASE("StagedProblem: a non-finite stage block is reported from any thread", "[nlp][threads]") {
+  // The stage view's Hessians flag a non-finite block in a buffer of the calling thread, which
+  // the workers must write too (not their own thread_local copies).
+  Pendulum pend(41);
+  StagedProblem& p = pend.nlp;
+  auto x = random_vector(static_cast<std::size_t>(p.n_var()), 21);
+  const auto lambda = random_vector(static_cast<std::size_t>(p.n_con()), 22);
+  x[static_cast<std::size_t>(pend.x(35))] = std::numeric_limits<double>::infinity();  // late stage
+  nlp::StageStructure* ss = p.stage_structure();
+  REQUIRE(ss != nullptr);
+  auto blocks = ss->make_blocks();
+  const Threshold split_every_call(0);
+  for (int n : {1, 2, 3}) {
+    INFO(n << " threads");
+    REQUIRE(p.set_threads(n) == n);
+    CHECK_FALSE(ss->eval_hessians(x, 0.7, lambda, blocks));
+    CHECK_FALSE(ss->eval_jacobians(x, blocks));
+  }
+  p.set_threads(1);
 }
 
 TEST_CASE("StagedProblem: the parallel threshold", "[nlp][threads]") {

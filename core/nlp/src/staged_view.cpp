@@ -252,8 +252,11 @@ bool StagedView::eval_hessians(std::span<const double> x, double sigma,
   p_->check_finalized("stage_structure()->eval_hessians");
   check_sizes(blocks);
   if (!p_->has_hessian_) return false;
-  // (A buffer of this thread's: this runs at every iteration and must not allocate.)
-  thread_local std::vector<char> stage_ok;
+  // A buffer of the calling thread's (this runs at every iteration and must not allocate), by a
+  // reference that the lambda captures: named directly inside the lambda, a thread_local would
+  // be each worker's own, empty vector.
+  thread_local std::vector<char> buffer;
+  std::vector<char>& stage_ok = buffer;
   stage_ok.assign(stages_.size(), 1);
   p_->parallel(StagedProblem::Job::stage_hessians, n_stages(), [&](int t, int begin, int end) {
     StagedProblem::Scratch& sc = p_->scratch_[static_cast<std::size_t>(t)];
