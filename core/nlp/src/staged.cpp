@@ -388,12 +388,12 @@ StagedProblem::NativeReport StagedProblem::compile_native(const sym::Function::J
   check_finalized("compile_native");
   const auto start = std::chrono::steady_clock::now();
   // What to compile: a Function block's cost and rows are its one Function (compiled once).
-  struct Job {
+  struct Task {
     Stage* block;
     sym::Function* target;
     sym::Function native;
   };
-  std::vector<Job> todo;
+  std::vector<Task> todo;
   for (Stage& s : blocks_) {
     std::vector<sym::Function*> fs{&s.grad, &s.jac, &s.hess};
     if (s.from_function)
@@ -425,7 +425,7 @@ StagedProblem::NativeReport StagedProblem::compile_native(const sym::Function::J
   for (std::thread& t : pool) t.join();
   if (!failed.empty()) throw std::runtime_error(failed);
   NativeReport report;
-  for (Job& j : todo) {
+  for (Task& j : todo) {
     report.instructions += j.target->n_instructions();
     *j.target = std::move(j.native);
     ++report.functions;

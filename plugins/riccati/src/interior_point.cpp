@@ -299,7 +299,6 @@ void Method::build_condensed(bool with_hessian_terms) {
 void Method::solve_direction(const VectorXd& rhs_c, VectorXd& dx, VectorXd& ds, VectorXd& yplus) {
   // grad phi_s per slack, and the linear terms of condensed rows.
   VectorXd& gphis = gphis_;
-  gphis.resize(ms_);
   for (int j = 0; j < ms_; ++j) {
     double gp = 0;
     if (has_sl_[z(j)]) gp -= mu_ / (s_slk_[j] - sl_[j]);
@@ -371,7 +370,6 @@ void Method::solve_direction(const VectorXd& rhs_c, VectorXd& dx, VectorXd& ds, 
   map_->extract(*sol_, cs(dg_), shape_, ms(dx), ms(yplus), fixed_mult_);
   // Condensed rows: their slack steps and multipliers from J dx.
   VectorXd& jdx = jdx_;
-  jdx.resize(m_);
   map_->jacobian_times(blocks_, cs(dx), ms(jdx));
   ds.resize(ms_);
   for (int j = 0; j < ms_; ++j) {
@@ -706,7 +704,6 @@ Method::Errors Method::errors(double mu) {
   // Dual infeasibility: grad f + J' lambda - z_L + z_U (free variables), -y - v_L + v_U (slacks).
   VectorXd &lam = lam_, &jty = jty_;
   lam = dg_.cwiseProduct(y_);
-  jty.resize(n_);
   map_->jacobian_transpose_times(blocks_, cs(lam), ms(jty));
   double dual = 0, dual_u = 0;
   for (int j = 0; j < n_; ++j) {

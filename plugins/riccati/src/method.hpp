@@ -185,7 +185,7 @@ class Method {
   stageqp::QpSolution* sol_ = nullptr;
   // Direction.
   VectorXd dx_, ds_, yplus_, dzl_, dzu_, dvl_, dvu_;
-  // Buffers that an iteration reuses instead of allocating (sized on first use): the line
+  // Buffers that an iteration reuses instead of allocating (sized by size_buffers()): the line
   // search's trial point, a second-order correction's right-hand side and step, and scratch.
   VectorXd trial_x_, trial_s_, trial_g_, trial_c_;
   struct {
