@@ -157,6 +157,39 @@ TEST_CASE("riccati solver: a coarser refinement_tol keeps Ipopt's iterates",
           Catch::Contains("larger than max_refinement_steps (2)"));
 }
 
+TEST_CASE("riccati solver: refinement that keeps being rejected is tried less often",
+          "[riccati][refinement]") {
+  // A rejected refinement step means the factorization's inverse is too far from the system's:
+  // the other solves with that factorization skip refinement, and after three factorizations in
+  // a row rejected it, only every refinement_trial_interval-th one tries again (1: every one).
+  // B1's solves are refined to round-off, where further steps are rejected.
+  auto skipped = [](const nlp::OptionMap& extra, nlp::Result& out) {
+    Loaded l = load("benchmarks/problems/cart_pole.yaml");
+    nlp::OptionMap o{{"tol", 1e-8}, {"print_level", 5L}};
+    for (auto& [k, v] : extra) o[k] = v;
+    riccati::InteriorPoint s(o);
+    std::string log;
+    s.set_log_sink([&](std::string_view t) { log += t; });
+    out = s.solve(l.nlp());
+    const std::string key = "recent factorizations: ";
+    const auto at = log.find(key);
+    return at == std::string::npos ? 0 : std::stoi(log.substr(at + key.size()));
+  };
+  nlp::Result every, sparse;
+  const int n_every = skipped({{"refinement_trial_interval", 1L}}, every);
+  const int n_sparse = skipped({}, sparse);
+  INFO("solves not refined: " << n_sparse << " by default, " << n_every << " with interval 1");
+  CHECK(n_sparse > n_every);
+  CHECK(n_every > 0);  // within a factorization
+  CHECK(sparse.stats.status == "Solve_Succeeded");
+  CHECK(sparse.stats.iterations == every.stats.iterations);
+  CHECK(std::abs(sparse.stats.objective - every.stats.objective) <=
+        1e-10 * std::abs(every.stats.objective));
+  CHECK(max_diff(sparse.solution.x, every.solution.x) <= 1e-8);
+  riccati::InteriorPoint s;
+  CHECK_THROWS_AS(s.set_option("refinement_trial_interval", 0L), nlp::OptionError);
+}
+
 TEST_CASE("riccati solver: equality rows as an augmented penalty take Ipopt's iterates",
           "[riccati][augmented]") {
   // equality_rows: augmented condenses the stage rows with the weight 1/delta and iterates their

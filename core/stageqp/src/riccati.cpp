@@ -562,7 +562,7 @@ void RiccatiSolver::solve(const StageQp& qp, QpSolution& out) {
   detail::check_solution("RiccatiSolver::solve", qp, out);
   if (!factored_)
     throw std::logic_error("RiccatiSolver::solve: the last factor() was not `correct`");
-  sweep(qp, false, out);
+  sweep(qp, false, out, border_ > 0);
   if (border_ == 0) return;
   // The border: w_K(nu) = w_K + (dw_K/dnu) nu must satisfy G_K w_K(nu) + g_K = 0, so
   // -S nu = G_K w_K + g_K; then one more sweep with h_K + G_K' nu. (Adding nu_i times the
@@ -656,7 +656,7 @@ void RiccatiSolver::border_sweeps(const StageQp& qp) {
   }
 }
 
-void RiccatiSolver::sweep(const StageQp& qp, bool push_K, QpSolution& out) {
+void RiccatiSolver::sweep(const StageQp& qp, bool push_K, QpSolution& out, bool states_only) {
   Work& w = *w_;
   const int np = np_;
   const int K = static_cast<int>(dims_.size()) - 1;
@@ -694,6 +694,21 @@ void RiccatiSolver::sweep(const StageQp& qp, bool push_K, QpSolution& out) {
   s0.d.head(s0.m) = first.gamma_rhs();
   s0.rhs();
   first.xt = s0.kv;
+  if (states_only) {  // the same operations on the states as below, nothing else
+    for (int k = 0; k < K; ++k) {
+      Step& s = st_[static_cast<std::size_t>(k)];
+      Step& n = st_[static_cast<std::size_t>(k) + 1];
+      const QpStage& q = qp[k];
+      s.u = s.kv;
+      s.u.noalias() += s.K * s.xt;
+      auto x1 = n.xt.head(dims_[static_cast<std::size_t>(k) + 1].nx);
+      x1 = q.b;
+      push_forward(q, s.xt, s.u, dims_[static_cast<std::size_t>(k)].nx, np, x1, n.xt);
+    }
+    out.x.back() = st_[static_cast<std::size_t>(K)].xt.head(dims_.back().nx);
+    out.p = first.xt.tail(np);
+    return;
+  }
   s0.multipliers(first.xt, s0.y.head(0), s0.y.head(0));
   first.eta.head(s0.m) = s0.mu.head(s0.m);
   // Forward: controls, states, multipliers.

@@ -331,10 +331,10 @@ void Method::solve_direction(const VectorXd& rhs_c, VectorXd& dx, VectorXd& ds, 
     ro.rank_tol = std::max(1e-14, coarse * 1e-2);
     ric->set_options(ro);
     sys(shape_).saved = *sol_;
-    if (ric->factor(*qp_).inertia != stageqp::Inertia::correct) {
+    if (factor_system().inertia != stageqp::Inertia::correct) {
       ro.rank_tol = coarse;
       ric->set_options(ro);
-      ric->factor(*qp_);  // for the second-order corrections' solves
+      factor_system();  // for the second-order corrections' solves
       *sol_ = sys(shape_).saved;
       ++rank_futile_;
       break;
@@ -480,11 +480,26 @@ double Method::solve_refined() {
   };
   // A correction is kept only if it lowers the residual (a rank decision of the recursion makes
   // its inverse that of a slightly different matrix, and then a correction can make things worse).
+  // A rejected step shows that this factorization's inverse is too far from the system's for
+  // refinement to converge (on the jump: no later solve with the same factorization kept one), so
+  // the other solves with it skip the steps beyond min_refinement_steps. After three
+  // factorizations in a row rejected their first step, only every refinement_trial_interval-th
+  // factorization tries again (the jump: 191 of 203 first steps rejected, the 12 kept lowered
+  // the residual 1.2 to 3.5 times).
   stageqp::kkt_residual_rhs(*qp_, *sol_, rq);
   double res = max_rhs(rq);
   const double floor = o_.refinement_tol * (1 + max_rhs(*qp_));
-  for (int it = 0; it < o_.max_refinement_steps && (res > floor || it < o_.min_refinement_steps);
-       ++it) {
+  const bool first = sy.solves++ == 0;
+  if (first && res > floor && refine_rejected_ >= 3) {
+    if (++refine_idle_ < o_.refinement_trial_interval) {
+      sy.refinement_futile = true;
+    } else {
+      refine_idle_ = 0;
+    }
+  }
+  const int max_steps = sy.refinement_futile ? o_.min_refinement_steps : o_.max_refinement_steps;
+  if (res > floor && max_steps < o_.max_refinement_steps) ++n_refine_skipped_;
+  for (int it = 0; it < max_steps && (res > floor || it < o_.min_refinement_steps); ++it) {
     kkt_->solve(rq, corr);
     stageqp::QpSolution& trial = sy.trial;
     trial = *sol_;
@@ -495,7 +510,12 @@ double Method::solve_refined() {
     trial.p += corr.p;
     stageqp::kkt_residual_rhs(*qp_, trial, rq);
     const double next = max_rhs(rq);
-    if (!(next < 0.9 * res)) break;
+    if (!(next < 0.9 * res)) {
+      if (first && it == 0) ++refine_rejected_;
+      sy.refinement_futile = true;
+      break;
+    }
+    if (first && it == 0) refine_rejected_ = 0;
     std::swap(*sol_, trial);
     res = next;
   }
@@ -553,6 +573,12 @@ void Method::select_qp(Shape shape) {
   sol_ = &sy.sol;
 }
 
+stageqp::FactorInfo Method::factor_system() {
+  sys(shape_).refinement_futile = false;
+  sys(shape_).solves = 0;
+  return kkt_->factor(*qp_);
+}
+
 // The Newton system's factorization: the inertia decided on the hard rows (Ipopt's correction);
 // with equality_rows: augmented, the same delta_w's system then also factored with the rows as a
 // penalty (factor_augmented), for solves without rank decisions.
@@ -572,7 +598,7 @@ bool Method::factor_augmented() {
   delta_c_ = o_.augmented_delta;
   build_condensed(true);
   map_->assemble_matrices(blocks_, {cs(diag_), cs(row_weight_), cs(dg_)}, shape_, *qp_);
-  if (kkt_->factor(*qp_).inertia == stageqp::Inertia::correct) {
+  if (factor_system().inertia == stageqp::Inertia::correct) {
     augmented_ = true;
     ++n_augmented_;
     return true;
@@ -595,7 +621,7 @@ bool Method::factor_inertia_corrected() {
   auto factor = [&]() {
     build_condensed(true);
     map_->assemble_matrices(blocks_, {cs(diag_), cs(row_weight_), cs(dg_)}, shape_, *qp_);
-    return kkt_->factor(*qp_);
+    return factor_system();
   };
   delta_w_ = 0;
   delta_c_ = 0;
@@ -1198,6 +1224,12 @@ nlp::Result Method::finish(const std::string& status, bool success, bool accepta
                     n_inaccurate_solves_, n_solves_, worst_residual_);
       notes += line;
     }
+    if (n_refine_skipped_ > 0) {
+      notes +=
+          "Solves not refined, since refinement was rejected with the same or recent "
+          "factorizations: " +
+          std::to_string(n_refine_skipped_) + "\n";
+    }
     if (o_.equality_rows != Settings::Rows::hard) {
       char line[160];
       std::snprintf(line, sizeof line,
@@ -1236,7 +1268,7 @@ void Method::least_squares_multipliers(double max_norm) {
   std::vector<nlp::StageBlocks> saved = blocks_;
   for (auto& b : blocks_) b.hessian.setZero();
   map_->assemble_matrices(blocks_, {cs(diag_), cs(row_weight_), cs(dg_)}, Shape::hard, *qp_);
-  const stageqp::FactorInfo info = kkt_->factor(*qp_);
+  const stageqp::FactorInfo info = factor_system();
   blocks_ = std::move(saved);
   delta_w_ = saved_w;
   if (info.inertia != stageqp::Inertia::correct) return;

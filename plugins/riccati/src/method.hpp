@@ -110,6 +110,7 @@ class Method {
                                const VectorXd& zu0, const VectorXd& vl0, const VectorXd& vu0,
                                double mu0);
   void select_qp(Shape shape);
+  stageqp::FactorInfo factor_system();  // factors the selected system (every factorization)
   void assemble_vectors(const VectorXd& rhs_c);         // the Newton system's h, b, g
   double solve_refined();                               // the relative KKT residual left
   double augmented_multipliers(const VectorXd& rhs_c);  // equality_rows: augmented
@@ -164,6 +165,10 @@ class Method {
     stageqp::QpSolution corr;
     stageqp::QpSolution trial;  // a refinement step's candidate (this shape's sizes)
     stageqp::QpSolution saved;  // a solve's solution while a finer rank_tol is tried
+    // A refinement step of a solve with this factorization was rejected (it did not lower the
+    // residual): the other solves with it skip theirs (solve_refined). Reset by factor_system().
+    bool refinement_futile = false;
+    int solves = 0;  // solves with the current factorization
   };
   System sys_[3];
   System& sys(Shape s) { return sys_[static_cast<int>(s)]; }
@@ -227,10 +232,13 @@ class Method {
   std::vector<double> fixed_mult_;
   std::string regularization_notes_;
   int n_delta_c_ = 0;
-  double last_residual_ = 0;                    // of the last solve_direction
-  int n_augmented_ = 0;                         // Newton systems solved with the rows as a penalty
-  int n_rank_refinements_ = 0;                  // rank_tol lowered after a residual
-  int rank_futile_ = 0;                         // finer rank_tol trials in a row that did not help
+  double last_residual_ = 0;    // of the last solve_direction
+  int n_augmented_ = 0;         // Newton systems solved with the rows as a penalty
+  int n_rank_refinements_ = 0;  // rank_tol lowered after a residual
+  int refine_rejected_ = 0;     // factorizations in a row whose first refinement step was rejected
+  int refine_idle_ = 0;         // factorizations since refinement was last tried
+  int n_refine_skipped_ = 0;    // solves not refined for that (the summary)
+  int rank_futile_ = 0;         // finer rank_tol trials in a row that did not help
   int n_solves_ = 0, n_inaccurate_solves_ = 0;  // Newton solves; those left above 1e-8
   double worst_residual_ = 0;                   // their largest relative residual
   int n_emergency_ = 0;  // directions that could not be computed (restoration instead)

@@ -150,6 +150,13 @@ const nlp::OptionTable& option_table() {
           OptionInfo::real("refinement_tol", 1e-15, 0, 1,
                            "Refinement stops at this relative KKT residual (after "
                            "min_refinement_steps)"),
+          // belay's own: when refinement cannot converge (the factorization's inverse too far
+          // from the system's, as through the jump's weak pivots), each trial costs a solve
+          // and a residual and is thrown away.
+          OptionInfo::integer("refinement_trial_interval", 10, 1, 1000000,
+                              "After three factorizations in a row rejected their first "
+                              "refinement step, refine only every this many factorizations "
+                              "(1: always)"),
           OptionInfo::choice("terminal_rows", {"border", "push"},
                              "border: the last stage's rows get their multipliers from a Schur "
                              "complement beside the recursion; push: pushed back through the "
@@ -254,6 +261,7 @@ Settings read_settings(const nlp::OptionMap& o) {
   s.min_refinement_steps = integer(o, "min_refinement_steps");
   s.max_refinement_steps = integer(o, "max_refinement_steps");
   s.refinement_tol = real(o, "refinement_tol");
+  s.refinement_trial_interval = integer(o, "refinement_trial_interval");
   if (s.min_refinement_steps > s.max_refinement_steps)
     throw nlp::OptionError("min_refinement_steps", "riccati option 'min_refinement_steps' (" +
                                                        std::to_string(s.min_refinement_steps) +

@@ -280,7 +280,7 @@ Method::Resto Method::restoration() {
         rhs[i] = shift;  // a relaxed dynamics row's constant term
       }
       map_->assemble_matrices(blocks_, {cs(diag_), cs(row_weight_), cs(dg_)}, shape, *qp_);
-      return kkt_->factor(*qp_);
+      return factor_system();
     };
     delta_w_ = 0;
     stageqp::FactorInfo info = build();
