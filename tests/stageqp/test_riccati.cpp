@@ -256,6 +256,26 @@ TEST_CASE("Riccati = dense: nx and nu vary per stage", "[stageqp][riccati]") {
   check_against_dense(qp, 16);
 }
 
+TEST_CASE("Riccati = dense: controls that do not enter the dynamics", "[stageqp][riccati]") {
+  // Zero columns of B, as the rappelling model's contact forces, which act through the stage
+  // rows only, and a stage whose controls do not enter the dynamics at all. With rows in u,
+  // state rows pushed back into such stages, a border, and np = 0 and 1.
+  for (const int np : {0, 1}) {
+    INFO("np = " << np);
+    auto dims = uniform_dims(8, 4, 5, 2, 2);
+    StageQp qp = random_qp(dims, np, 80 + np);
+    std::mt19937 rng(90 + np);
+    for (int k = 0; k < qp.n_stages() - 1; ++k) {
+      qp[k].B.col(1).setZero();
+      qp[k].B.col(4).setZero();
+      if (k == 3) qp[k].B.setZero();  // no control enters at all
+    }
+    state_rows(qp, 5, rng);
+    state_rows(qp, 8, rng);
+    check_against_dense(qp, 27 + np);
+  }
+}
+
 TEST_CASE("Riccati and dense both report dependent rows as rank_deficient", "[stageqp][riccati]") {
   std::mt19937 rng(70);
   auto expect = [](const StageQp& qp, int stage) {

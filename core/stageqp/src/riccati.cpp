@@ -67,8 +67,10 @@ struct RiccatiSolver::Step {
   int m = 0, rho = 0;            // rows of this factorization, their rank in v
   MatrixXd R, S;                 // nv x nv, nv x nx
   // [Du Dx] (m x (nv + nx)), factored in place: L's multipliers below the diagonal of the first
-  // rho columns, [U1 U2] in the first rho rows, L^-1 Π_r Dx in the last nx columns.
-  MatrixXd E;
+  // rho columns, [U1 U2] in the first rho rows, L^-1 Π_r Dx in the last nx columns. Row-major,
+  // since lu() works on rows (their maxima, swaps and eliminations): a factorization of the
+  // jump's shape takes 11 % less time than with E column-major (bench_stageqp).
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> E;
   std::vector<int> rp, cp;  // row i of E is row rp[i] of [Du Dx]; column j is v[cp[j]]
   MatrixXd Z, Y, C, T, K;   // nv x nz, nv x nx, nz x nz (lower), nz x nx, nv x nx
   VectorXd r, d, dt, y, w, t, kv, gv, z, mu;  // right-hand-side pieces (nv or mmax)
@@ -133,8 +135,8 @@ struct RiccatiSolver::Step {
     };
     for (int j = 0; j < std::min(mact, nv); ++j) {
       if (nx > 0) {
-        // The rows' maxima as column-wise reductions over the block (E is column-major: a
-        // row's entries are strided, and this test costs as much as the elimination itself).
+        // The rows' maxima of the remaining control part and of the state part (contiguous:
+        // E is row-major).
         const int nr = mact - j;
         up.segment(j, nr) = E.block(j, j, nr, nv - j).cwiseAbs().rowwise().maxCoeff();
         own.segment(j, nr) = E.block(j, nv, nr, nx).cwiseAbs().rowwise().maxCoeff();
@@ -155,8 +157,8 @@ struct RiccatiSolver::Step {
       Eigen::Index pi = 0, pc = 0;
       double piv = 0;
       if (nx > 0) {
-        // From the row maxima: the entry Eigen's maxCoeff(&i, &j) would find (the first in
-        // column-major order holding the largest magnitude), without another pass over the block.
+        // From the row maxima: the first entry in row order holding the largest magnitude,
+        // without another pass over the block.
         piv = up.segment(j, mact - j).maxCoeff();
         pc = nv;
         for (int i = j; i < mact; ++i) {
