@@ -171,6 +171,9 @@ TEST_CASE("riccati solver: refinement that keeps being rejected is tried less of
     std::string log;
     s.set_log_sink([&](std::string_view t) { log += t; });
     out = s.solve(l.nlp());
+    // The summary's account of the KKT solves' share.
+    CHECK(log.find("Newton systems: ") != std::string::npos);
+    CHECK(log.find("ms per iteration together") != std::string::npos);
     const std::string key = "recent factorizations: ";
     const auto at = log.find(key);
     return at == std::string::npos ? 0 : std::stoi(log.substr(at + key.size()));

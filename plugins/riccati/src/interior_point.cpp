@@ -463,6 +463,15 @@ void Method::assemble_vectors(const VectorXd& rhs_c) {
 // solves): corrections from the KKT residual while it is above refinement_tol and keeps
 // falling, at least min_refinement_steps and at most max_refinement_steps of them.
 double Method::solve_refined() {
+  const auto t0 = std::chrono::steady_clock::now();
+  struct Clock {  // the time of every return path
+    std::chrono::steady_clock::time_point t0;
+    double& into;
+    ~Clock() {
+      into += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+  } clock{t0, kkt_solve_time_};
+  ++n_refined_solves_;
   kkt_->solve(*qp_, *sol_);
   System& sy = sys(shape_);
   stageqp::StageQp& rq = sy.rq;
@@ -576,7 +585,11 @@ void Method::select_qp(Shape shape) {
 stageqp::FactorInfo Method::factor_system() {
   sys(shape_).refinement_futile = false;
   sys(shape_).solves = 0;
-  return kkt_->factor(*qp_);
+  const auto t0 = std::chrono::steady_clock::now();
+  const stageqp::FactorInfo info = kkt_->factor(*qp_);
+  kkt_factor_time_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ++n_factorizations_;
+  return info;
 }
 
 // The Newton system's factorization: the inertia decided on the hard rows (Ipopt's correction);
@@ -1229,6 +1242,15 @@ nlp::Result Method::finish(const std::string& status, bool success, bool accepta
           "Solves not refined, since refinement was rejected with the same or recent "
           "factorizations: " +
           std::to_string(n_refine_skipped_) + "\n";
+    }
+    {
+      char line[200];
+      std::snprintf(line, sizeof line,
+                    "Newton systems: %d factorizations in %.3f s, %d solves with their refinement "
+                    "in %.3f s (%.2f ms per iteration together)\n",
+                    n_factorizations_, kkt_factor_time_, n_refined_solves_, kkt_solve_time_,
+                    iter_ > 0 ? 1e3 * (kkt_factor_time_ + kkt_solve_time_) / iter_ : 0.0);
+      notes += line;
     }
     if (o_.equality_rows != Settings::Rows::hard) {
       char line[160];

@@ -138,6 +138,9 @@ class Method {
   const int n_, m_;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
   double stage_eval_time_ = 0;
+  // The KKT solve's share (the summary): factor_system() and solve_refined() calls and time.
+  double kkt_factor_time_ = 0, kkt_solve_time_ = 0;
+  int n_factorizations_ = 0, n_refined_solves_ = 0;
   int n_stage_jac_ = 0, n_stage_hess_ = 0;
 
   // Problem data (bounds relaxed; slack bounds scaled).
