@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include "belay/stageqp/dense.hpp"
+#include "belay/stageqp/riccati.hpp"
 #include "random_qp.hpp"
 
 using namespace belay::stageqp;
@@ -72,4 +73,18 @@ TEST_CASE("DenseKktSolver rejects a QP of another shape", "[stageqp][dense]") {
   StageQp bad = qp;
   bad[1].A.resize(1, 1);
   CHECK_THROWS_WITH(dense.factor(bad), Catch::Contains("A is 1 x 1"));
+}
+
+TEST_CASE("Both KKT solvers take a QP without variables or rows", "[stageqp][dense][riccati]") {
+  // Found by fuzz/stageqp_fuzzer.cpp (the empty input): one stage of zero sizes. Eigen's
+  // eigensolver asserts on the empty KKT matrix, so the dense solver factored nothing.
+  StageQp qp({{0, 0, 0}}, 0);
+  DenseKktSolver dense(qp);
+  RiccatiSolver riccati(qp);
+  CHECK(dense.factor(qp).inertia == Inertia::correct);
+  CHECK(riccati.factor(qp).inertia == Inertia::correct);
+  QpSolution s = make_solution(qp);
+  CHECK_NOTHROW(dense.solve(qp, s));
+  CHECK_NOTHROW(riccati.solve(qp, s));
+  CHECK(s.x[0].size() == 0);
 }

@@ -320,6 +320,11 @@ TEST_CASE("Riccati and dense both report dependent rows as rank_deficient", "[st
   qp[0].G.leftCols(3).setIdentity();
   qp[0].G(3, 1) = 1.0;
   expect(qp, 0);
+  // Two rows on the one control of a stage without states: the second is left with no column
+  // at all (found by fuzz/stageqp_fuzzer.cpp: the null-row test took the maximum of an empty
+  // row, an assertion in Eigen and undefined in a release build).
+  qp = random_qp({{0, 1, 2}, {2, 1, 0}, {2, 0, 0}}, 0, 75);
+  expect(qp, 0);
 }
 
 TEST_CASE("Riccati and dense agree on the inertia of non-convex QPs", "[stageqp][riccati]") {

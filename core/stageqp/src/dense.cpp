@@ -106,6 +106,11 @@ FactorInfo DenseKktSolver::factor(const StageQp& qp) {
 
   FactorInfo info;
   row_rank_ = m_;
+  inertia_ = {};
+  if (n_ + m_ == 0) {  // nothing to factor (Eigen's eigensolver refuses an empty matrix)
+    factored_ = true;
+    return info;
+  }
   if (m_ > 0) {
     qr_.setThreshold(opt_.rank_tol);
     qr_.compute(jt_);
@@ -160,6 +165,7 @@ void DenseKktSolver::solve(const StageQp& qp, QpSolution& out) {
     rhs_.segment(g_off_[i], d.ng) = -s.g;
     if (k + 1 < K1) rhs_.segment(dyn_off_[i], dims_[i + 1].nx) = -s.b;
   }
+  if (n_ + m_ == 0) return;  // an empty problem: out holds empty vectors
   // K^-1 = D (D K D)^-1 D, (D K D)^-1 = V diag(1/ev) V'.
   rhs_.array() *= scale_.array();
   sol_.noalias() = eig_->eigenvectors().transpose() * rhs_;

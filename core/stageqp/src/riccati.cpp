@@ -86,7 +86,9 @@ struct RiccatiSolver::Step {
     nv = nv_, nx = nx_, mmax = mmax_;
     R = MatrixXd::Zero(nv, nv);
     S = MatrixXd::Zero(nv, nx);
-    E = MatrixXd::Zero(mmax, nv + nx);
+    // At least one entry of storage: Eigen forms blocks of an empty matrix by offsetting its
+    // null data pointer, which UBSan reports (every block of E is taken with explicit sizes).
+    E = MatrixXd::Zero(std::max(mmax, 1), std::max(nv + nx, 1));
     rp.assign(static_cast<std::size_t>(mmax), 0);
     cp.assign(static_cast<std::size_t>(nv), 0);
     Z = MatrixXd::Zero(nv, nv);
@@ -196,6 +198,7 @@ struct RiccatiSolver::Step {
   // with their largest entry 1, so this is relative to the row's own size.
   bool has_null_row() const {
     const int nc = nv + nx;
+    if (rho < m && rho == nc) return true;  // rows left over with no column left at all
     for (int i = rho; i < m; ++i)
       if (!(E.row(i).segment(rho, nc - rho).cwiseAbs().maxCoeff() > 1e-13)) return true;
     return false;
@@ -237,13 +240,15 @@ struct RiccatiSolver::Step {
     solve_in_place(U1, W1);
     for (int j = 0; j < nv; ++j) {
       const int row = cp[static_cast<std::size_t>(j)];
+      // (Y has no columns in the stage-0 problem: a row of an empty matrix offsets its null
+      // data pointer, which clang's UBSan reports.)
       if (j < rho) {
         Z.row(row).head(nzv) = -W2.row(j);
-        Y.row(row) = -W1.row(j);
+        if (nx > 0) Y.row(row) = -W1.row(j);
       } else {
         Z.row(row).head(nzv).setZero();
         Z(row, j - rho) = 1.0;
-        Y.row(row).setZero();
+        if (nx > 0) Y.row(row).setZero();
       }
     }
     auto RZ = sc.RZ.topLeftCorner(nv, nzv);
@@ -515,7 +520,10 @@ FactorInfo RiccatiSolver::recursion(const StageQp& qp, bool border) {
       PB.noalias() = n.P * Bt;
       s.R.noalias() += Bt.transpose() * PB;
       s.S.noalias() += Bt.transpose() * PA;
-      Q.triangularView<Lower>() += At.transpose() * PA;  // only P_k's lower triangle is kept
+      // Only P_k's lower triangle is kept. (Eigen's triangular product takes the address of the
+      // first coefficient even of an empty block: UBSan flags that null reference, so a stage
+      // without states, or before one, skips it.)
+      if (nxt > 0 && nxt1 > 0) Q.triangularView<Lower>() += At.transpose() * PA;
       const int ngam = n.pushed();
       s.E.block(ng, 0, ngam, nu).noalias() = n.gamma_rows() * Bt;
       s.E.block(ng, nu, ngam, nxt).noalias() = n.gamma_rows() * At;
@@ -539,7 +547,8 @@ FactorInfo RiccatiSolver::recursion(const StageQp& qp, bool border) {
       s.P.noalias() += s.S.transpose() * s.Y;
     }
     // (Eigen's rank update divides by its inner size: skip it when every control is fixed.)
-    if (s.nz() > 0) s.P.selfadjointView<Lower>().rankUpdate(s.T.topRows(s.nz()).transpose(), -1.0);
+    if (s.nz() > 0 && nxt > 0)
+      s.P.selfadjointView<Lower>().rankUpdate(s.T.topRows(s.nz()).transpose(), -1.0);
     for (int j = 1; j < nxt; ++j)
       for (int i = 0; i < j; ++i) s.P(i, j) = s.P(j, i);
   }
@@ -548,7 +557,7 @@ FactorInfo RiccatiSolver::recursion(const StageQp& qp, bool border) {
   const Step& first = st_[0];
   s0.R = first.P;
   s0.m = first.pushed();
-  s0.E.topRows(s0.m) = first.gamma_rows();
+  s0.E.topLeftCorner(s0.m, s0.nv) = first.gamma_rows();
   s0.lu(opt_.rank_tol);
   if (s0.rho < s0.m || s0.has_null_row())
     return fail(Inertia::rank_deficient, 0, "the rows left on the initial state are dependent");

@@ -1,0 +1,128 @@
+// libFuzzer harness: stage QPs of every shape and degeneracy through stageqp's two KKT solvers.
+// The bytes choose the stages' sizes (up to 5 stages of 1 to 4 states, up to 3 controls, 5 rows,
+// and up to 2 global parameters), the solvers' options, and every entry from a small alphabet that
+// makes zero blocks, dependent rows, tiny and huge pivots, and NaN or infinity likely.
+//
+// What must hold (riccati.hpp and stage_qp.hpp): a shape StageQp refuses is refused with
+// std::invalid_argument; factor() returns a FactorInfo for any data; solve() after a factor() that
+// was not `correct` throws std::logic_error; after a `correct` one it fills a solution with the
+// same bits when called again, finite when every entry is of moderate size (|v| <= 7, or 0).
+// Anything else (a crash, a sanitizer report, another exception) is a finding.
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <stdexcept>
+#include <vector>
+
+#include "belay/stageqp/dense.hpp"
+#include "belay/stageqp/riccati.hpp"
+
+namespace {
+
+using namespace belay::stageqp;
+
+struct Bytes {
+  const std::uint8_t* p;
+  std::size_t n, i = 0;
+  int next() { return i < n ? p[i++] : 0; }
+  int below(int m) { return next() % m; }
+};
+
+// The alphabet of entries: mostly small integers and zeros (moderate: the first 16), then scales
+// and non-finite values.
+double entry(Bytes& in, bool& moderate) {
+  static const double alphabet[] = {0,    0,   0,     1,    -1,    2,      -2,   0.5,
+                                    -0.5, 3,   0.1,   -0.1, 7,     -7,     0.25, -3,
+                                    1e-8, 1e8, -1e-8, 1e15, 1e-15, 1e-300, NAN,  INFINITY};
+  constexpr int n = sizeof alphabet / sizeof alphabet[0];
+  const int i = in.below(n);
+  moderate = moderate && i < 16;
+  return alphabet[i];
+}
+
+template <class M>
+void fill(M& m, Bytes& in, bool& moderate) {
+  for (Eigen::Index j = 0; j < m.cols(); ++j)
+    for (Eigen::Index i = 0; i < m.rows(); ++i) m(i, j) = entry(in, moderate);
+}
+
+bool solution_finite(const QpSolution& s) {
+  auto ok = [](const std::vector<Eigen::VectorXd>& v) {
+    for (const auto& x : v)
+      if (!x.allFinite()) return false;
+    return true;
+  };
+  return ok(s.x) && ok(s.u) && ok(s.lambda) && ok(s.nu) && s.p.allFinite();
+}
+
+bool same_bits(const QpSolution& a, const QpSolution& b) {
+  auto eq = [](const std::vector<Eigen::VectorXd>& x, const std::vector<Eigen::VectorXd>& y) {
+    for (std::size_t k = 0; k < x.size(); ++k)
+      for (Eigen::Index i = 0; i < x[k].size(); ++i)
+        if (std::memcmp(&x[k][i], &y[k][i], sizeof(double)) != 0) return false;
+    return true;
+  };
+  for (Eigen::Index i = 0; i < a.p.size(); ++i)
+    if (std::memcmp(&a.p[i], &b.p[i], sizeof(double)) != 0) return false;
+  return eq(a.x, b.x) && eq(a.u, b.u) && eq(a.lambda, b.lambda) && eq(a.nu, b.nu);
+}
+
+// One solver through the contract.
+void exercise(KktSolver& solver, const StageQp& qp, bool moderate) {
+  const FactorInfo info = solver.factor(qp);
+  QpSolution s = make_solution(qp);
+  if (info.inertia != Inertia::correct) {
+    try {
+      solver.solve(qp, s);
+    } catch (const std::logic_error&) {
+      return;  // as documented
+    }
+    std::abort();  // solve() accepted a failed factorization
+  }
+  solver.solve(qp, s);
+  QpSolution again = make_solution(qp);
+  solver.solve(qp, again);
+  if (!same_bits(s, again)) std::abort();
+  if (moderate && !solution_finite(s)) std::abort();
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  Bytes in{data, size};
+  const int stages = 1 + in.below(5), np = in.below(3);
+  std::vector<StageDims> dims(static_cast<std::size_t>(stages));
+  // At least one state per stage: in a stage without states Eigen forms blocks of empty
+  // matrices by offsetting their null data pointer, which clang's UBSan reports (GCC's does not;
+  // tests/stageqp solves such shapes against the dense solver).
+  for (auto& d : dims) d = {1 + in.below(4), in.below(4), in.below(6)};
+  if (in.below(4) == 0) dims.back().nu = in.below(2);  // also the shapes StageQp refuses
+  StageQp qp;
+  try {
+    qp = StageQp(dims, np);
+  } catch (const std::invalid_argument&) {
+    return 0;
+  }
+  bool moderate = true;  // every entry of moderate size: then a solution must be finite
+  for (int k = 0; k < qp.n_stages(); ++k) {
+    QpStage& s = qp[k];
+    fill(s.H, in, moderate);
+    s.H = (0.5 * (s.H + s.H.transpose())).eval();  // the solvers read a symmetric H
+    for (auto* m : {&s.A, &s.B, &s.P, &s.G}) fill(*m, in, moderate);
+    for (auto* v : {&s.h, &s.b, &s.g}) fill(*v, in, moderate);
+  }
+  RiccatiOptions ro;
+  const double tolerances[] = {1e-8, 0.0, 1e-4, 1e-14};
+  ro.rank_tol = tolerances[in.below(4)];
+  ro.pivot_tol = tolerances[in.below(4)];
+  ro.border_last_rows = in.below(2) == 0;
+  RiccatiSolver riccati(qp, ro);
+  exercise(riccati, qp, moderate);
+  for (int k = 0; k < qp.n_stages(); ++k)
+    if (riccati.control_rank(k) < 0 || riccati.pushed_rows(k) < 0) std::abort();
+  DenseKktSolver dense(qp);
+  exercise(dense, qp, moderate);
+  return 0;
+}
