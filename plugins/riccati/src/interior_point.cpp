@@ -1239,8 +1239,8 @@ nlp::Result Method::finish(const std::string& status, bool success, bool accepta
     }
     if (n_refine_skipped_ > 0) {
       notes +=
-          "Solves not refined, since refinement was rejected with the same or recent "
-          "factorizations: " +
+          "Solves not refined (beyond min_refinement_steps), since refinement was rejected "
+          "with the same or recent factorizations: " +
           std::to_string(n_refine_skipped_) + "\n";
     }
     {
