@@ -705,24 +705,12 @@ void RiccatiSolver::sweep(const StageQp& qp, bool push_K, QpSolution& out, bool 
   s0.d.head(s0.m) = first.gamma_rhs();
   s0.rhs();
   first.xt = s0.kv;
-  if (states_only) {  // the same operations on the states as below, nothing else
-    for (int k = 0; k < K; ++k) {
-      Step& s = st_[static_cast<std::size_t>(k)];
-      Step& n = st_[static_cast<std::size_t>(k) + 1];
-      const QpStage& q = qp[k];
-      s.u = s.kv;
-      s.u.noalias() += s.K * s.xt;
-      auto x1 = n.xt.head(dims_[static_cast<std::size_t>(k) + 1].nx);
-      x1 = q.b;
-      push_forward(q, s.xt, s.u, dims_[static_cast<std::size_t>(k)].nx, np, x1, n.xt);
-    }
-    out.x.back() = st_[static_cast<std::size_t>(K)].xt.head(dims_.back().nx);
-    out.p = first.xt.tail(np);
-    return;
+  if (!states_only) {
+    s0.multipliers(first.xt, s0.y.head(0), s0.y.head(0));
+    first.eta.head(s0.m) = s0.mu.head(s0.m);
   }
-  s0.multipliers(first.xt, s0.y.head(0), s0.y.head(0));
-  first.eta.head(s0.m) = s0.mu.head(s0.m);
-  // Forward: controls, states, multipliers.
+  // Forward: controls, states, multipliers (with states_only the states alone, by the same
+  // operations).
   for (int k = 0; k <= K; ++k) {
     Step& s = st_[static_cast<std::size_t>(k)];
     const StageDims& d = dims_[static_cast<std::size_t>(k)];
@@ -730,19 +718,22 @@ void RiccatiSolver::sweep(const StageQp& qp, bool push_K, QpSolution& out, bool 
     const int nx = d.nx, ng = d.ng;
     s.u = s.kv;
     s.u.noalias() += s.K * s.xt;
-    s.multipliers(s.u, s.xt, s.eta.head(s.pushed()));
     const auto i = static_cast<std::size_t>(k);
     out.x[i] = s.xt.head(nx);
-    out.u[i] = s.u;
-    out.nu[i] = s.mu.head(ng);
+    if (!states_only) {
+      s.multipliers(s.u, s.xt, s.eta.head(s.pushed()));
+      out.u[i] = s.u;
+      out.nu[i] = s.mu.head(ng);
+    }
     if (k < K) {
       Step& n = st_[i + 1];
       const int nx1 = dims_[i + 1].nx, nxt1 = nx1 + np;
       const int ngam = n.pushed();
-      n.eta.head(ngam) = s.mu.segment(ng, ngam);
       auto x1 = n.xt.head(nx1);
       x1 = q.b;
       push_forward(q, s.xt, s.u, nx, np, x1, n.xt);
+      if (states_only) continue;
+      n.eta.head(ngam) = s.mu.segment(ng, ngam);
       auto v = w.v.head(nxt1);  // lambda~_k = P_{k+1} x~_{k+1} + p_{k+1} + Γ_{k+1}' eta_{k+1}
       v = n.pv;
       v.noalias() += n.P * n.xt;

@@ -84,7 +84,7 @@ class RiccatiSolver final : public KktSolver {
   FactorInfo recursion(const StageQp& qp, bool border);
   // One backward and forward pass with the last factorization; with `push_K`, w.hK is added to
   // the last stage's gradient h_K. With `states_only` the forward pass computes the states alone
-  // and writes only out.x.back() and out.p (what the border needs from a first sweep).
+  // and writes only out.x and out.p (the border needs x_K and p from a first sweep).
   void sweep(const StageQp& qp, bool push_K, QpSolution& out, bool states_only = false);
   // The border's homogeneous solutions dw_K/dnu (into the work's WK), all rows in one pass.
   void border_sweeps(const StageQp& qp);
