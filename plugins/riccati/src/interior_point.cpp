@@ -30,6 +30,24 @@ namespace belay::riccati {
 
 namespace detail {
 
+namespace {
+// Adds the seconds from its construction to the end of its scope to `into`, whichever way the
+// scope is left.
+class AddElapsed {
+ public:
+  explicit AddElapsed(double& into) : into_(into) {}
+  AddElapsed(const AddElapsed&) = delete;
+  AddElapsed& operator=(const AddElapsed&) = delete;
+  ~AddElapsed() {
+    into_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+  }
+
+ private:
+  double& into_;
+  std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
+};
+}  // namespace
+
 // ------------------------------------------------------------------------------------------------
 // Setup
 
@@ -101,12 +119,13 @@ bool Method::eval_values(const VectorXd& x, double& f, VectorXd& g) {
 bool Method::eval_derivatives() {
   grad_.resize(n_);
   if (!p_.eval_grad_f(cs(x_), ms(grad_))) return false;
-  const auto t0 = std::chrono::steady_clock::now();
-  VectorXd& lam = lam_;
-  lam = dg_.cwiseProduct(y_);
-  const bool ok =
-      s_.eval_jacobians(cs(x_), blocks_) && s_.eval_hessians(cs(x_), df_, cs(lam), blocks_);
-  stage_eval_time_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  bool ok = false;
+  {
+    const AddElapsed timer(stage_eval_time_);
+    VectorXd& lam = lam_;
+    lam = dg_.cwiseProduct(y_);
+    ok = s_.eval_jacobians(cs(x_), blocks_) && s_.eval_hessians(cs(x_), df_, cs(lam), blocks_);
+  }
   ++n_stage_jac_;
   ++n_stage_hess_;
   return ok;
@@ -463,14 +482,7 @@ void Method::assemble_vectors(const VectorXd& rhs_c) {
 // solves): corrections from the KKT residual while it is above refinement_tol and keeps
 // falling, at least min_refinement_steps and at most max_refinement_steps of them.
 double Method::solve_refined() {
-  const auto t0 = std::chrono::steady_clock::now();
-  struct Clock {  // the time of every return path
-    std::chrono::steady_clock::time_point t0;
-    double& into;
-    ~Clock() {
-      into += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    }
-  } clock{t0, kkt_solve_time_};
+  const AddElapsed timer(kkt_solve_time_);
   ++n_refined_solves_;
   kkt_->solve(*qp_, *sol_);
   System& sy = sys(shape_);
@@ -497,7 +509,8 @@ double Method::solve_refined() {
   // the residual 1.2 to 3.5 times).
   stageqp::kkt_residual_rhs(*qp_, *sol_, rq);
   double res = max_rhs(rq);
-  const double floor = o_.refinement_tol * (1 + max_rhs(*qp_));
+  const double rhs_size = 1 + max_rhs(*qp_);
+  const double floor = o_.refinement_tol * rhs_size;
   const bool first = sy.solves++ == 0;
   if (first && res > floor && refine_rejected_ >= 3) {
     if (++refine_idle_ < o_.refinement_trial_interval) {
@@ -528,7 +541,7 @@ double Method::solve_refined() {
     std::swap(*sol_, trial);
     res = next;
   }
-  return res / (1 + max_rhs(*qp_));
+  return res / rhs_size;
 }
 
 void Method::dual_steps(const VectorXd& dx, const VectorXd& ds, VectorXd& dzl, VectorXd& dzu,
@@ -585,11 +598,9 @@ void Method::select_qp(Shape shape) {
 stageqp::FactorInfo Method::factor_system() {
   sys(shape_).refinement_futile = false;
   sys(shape_).solves = 0;
-  const auto t0 = std::chrono::steady_clock::now();
-  const stageqp::FactorInfo info = kkt_->factor(*qp_);
-  kkt_factor_time_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const AddElapsed timer(kkt_factor_time_);
   ++n_factorizations_;
-  return info;
+  return kkt_->factor(*qp_);
 }
 
 // The Newton system's factorization: the inertia decided on the hard rows (Ipopt's correction);
