@@ -1,7 +1,8 @@
 // libFuzzer harness: stage QPs of every shape and degeneracy through stageqp's two KKT solvers.
 // The bytes choose the stages' sizes (up to 5 stages of 1 to 4 states, up to 3 controls, 5 rows,
-// and up to 2 global parameters), the solvers' options, and every entry from a small alphabet that
-// makes zero blocks, dependent rows, tiny and huge pivots, and NaN or infinity likely.
+// and up to 2 global parameters), the solvers' options (and whether factor() is told to expect the
+// wrong inertia), and every entry from a small alphabet that makes zero blocks, dependent rows,
+// tiny and huge pivots, and NaN or infinity likely.
 //
 // What must hold (riccati.hpp and stage_qp.hpp): a shape StageQp refuses is refused with
 // std::invalid_argument; factor() returns a FactorInfo for any data; solve() after a factor() that
@@ -70,7 +71,10 @@ bool same_bits(const QpSolution& a, const QpSolution& b) {
 }
 
 // One solver through the contract.
-void exercise(KktSolver& solver, const StageQp& qp, bool moderate) {
+// With `hint`, factor() is told to expect the wrong inertia (the riccati solver then orders its
+// recursions differently).
+void exercise(KktSolver& solver, const StageQp& qp, bool moderate, bool hint) {
+  if (hint) solver.expect_wrong_inertia();
   const FactorInfo info = solver.factor(qp);
   QpSolution s = make_solution(qp);
   if (info.inertia != Inertia::correct) {
@@ -118,11 +122,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   ro.rank_tol = tolerances[in.below(4)];
   ro.pivot_tol = tolerances[in.below(4)];
   ro.border_last_rows = in.below(2) == 0;
+  const bool hint = in.below(2) == 0;
   RiccatiSolver riccati(qp, ro);
-  exercise(riccati, qp, moderate);
+  exercise(riccati, qp, moderate, hint);
   for (int k = 0; k < qp.n_stages(); ++k)
     if (riccati.control_rank(k) < 0 || riccati.pushed_rows(k) < 0) std::abort();
   DenseKktSolver dense(qp);
-  exercise(dense, qp, moderate);
+  exercise(dense, qp, moderate, hint);
   return 0;
 }

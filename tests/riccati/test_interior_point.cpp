@@ -126,6 +126,31 @@ TEST_CASE("riccati solver: B1 at N = 3200, its final state a border of the recur
   CHECK(push.stats.iterations >= border.stats.iterations + 5);
 }
 
+TEST_CASE(
+    "riccati solver: terminal_rows auto pushes the last stage's rows back only where the "
+    "stage before eliminates them",
+    "[riccati][border]") {
+  // The decision is made once, at the first system, and the iterates are then those of the mode
+  // chosen, bit for bit. The cart-pole's final state reaches its one control only through
+  // several integrations: a border. The chain's end point is moved by its three controls
+  // directly: pushed back (cheaper: no border sweeps).
+  auto same_as = [](const std::string& file, const std::string& mode) {
+    INFO(file << " should run as terminal_rows: " << mode);
+    Loaded l = load(file);
+    const nlp::Result a = solve_riccati(l.nlp());
+    const nlp::Result m = solve_riccati(l.nlp(), {{"terminal_rows", mode}});
+    const nlp::Result other = solve_riccati(
+        l.nlp(), {{"terminal_rows", std::string(mode == "push" ? "border" : "push")}});
+    CHECK(a.stats.status == "Solve_Succeeded");
+    CHECK(a.stats.iterations == m.stats.iterations);
+    CHECK(max_diff(a.solution.x, m.solution.x) == 0.0);
+    // The other mode is a different computation (the test would not tell them apart otherwise).
+    CHECK(max_diff(a.solution.x, other.solution.x) > 0.0);
+  };
+  same_as("benchmarks/problems/cart_pole.yaml", "border");
+  same_as("benchmarks/problems/hanging_chain_n4.yaml", "push");
+}
+
 TEST_CASE("riccati solver: B2 Van der Pol and B3 brachistochrone", "[riccati][B2][B3]") {
   compare_with_ipopt("benchmarks/problems/van_der_pol.yaml");
   compare_with_ipopt("benchmarks/problems/brachistochrone.yaml");

@@ -55,6 +55,7 @@ TEST_CASE("RiccatiSolver::factor and solve do not allocate", "[stageqp][alloc]")
   FactorInfo info;
   const long n = count([&] {
     for (int rep = 0; rep < 3; ++rep) {
+      if (rep == 1) solver.expect_wrong_inertia();  // a wrong guess: two more recursions
       info = solver.factor(qp);
       solver.solve(qp, s);
       qp[3].h(0) += 1.0;  // a second right-hand side
@@ -76,14 +77,19 @@ TEST_CASE("RiccatiSolver::factor and solve do not allocate", "[stageqp][alloc]")
 
 TEST_CASE("RiccatiSolver::factor does not allocate when it fails either", "[stageqp][alloc]") {
   // An inertia correction factors several times per iteration, and most of those fail: the
-  // failure's notes point into the solver instead of being a new string each time.
-  StageQp qp = random_qp(uniform_dims(8, 4, 2, 1, 0), 0, 11);
+  // failure's notes point into the solver instead of being a new string each time. With and
+  // without terminal rows (a border, which expect_wrong_inertia() skips).
+  const int ng_last = GENERATE(0, 2);
+  StageQp qp = random_qp(uniform_dims(8, 4, 2, 1, ng_last), 0, 11);
   qp[3].H.topLeftCorner(4, 4) -= 100.0 * Eigen::MatrixXd::Identity(4, 4);  // not convex
   RiccatiSolver solver(qp);
   REQUIRE(solver.factor(qp).inertia == Inertia::not_positive_definite);
   FactorInfo info;
   const long n = count([&] {
-    for (int rep = 0; rep < 3; ++rep) info = solver.factor(qp);
+    for (int rep = 0; rep < 3; ++rep) {
+      if (rep > 0) solver.expect_wrong_inertia();
+      info = solver.factor(qp);
+    }
   });
   CHECK(n == 0);
   CHECK(info.inertia == Inertia::not_positive_definite);

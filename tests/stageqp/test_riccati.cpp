@@ -384,6 +384,61 @@ TEST_CASE("Riccati and dense agree on the inertia of non-convex QPs", "[stageqp]
   CHECK(not_pd > 5);
 }
 
+TEST_CASE("Riccati: expect_wrong_inertia() changes no verdict and no solution",
+          "[stageqp][riccati]") {
+  // The same QP factored by a solver told to expect the wrong inertia and by one not told:
+  // the same verdict at the same stage, the same border, bitwise the same solution.
+  auto same = [](StageQp& q) {
+    RiccatiSolver plain(q), hinted(q);
+    hinted.expect_wrong_inertia();
+    const FactorInfo fp = plain.factor(q), fh = hinted.factor(q);
+    INFO("plain: " << fp.notes << " hinted: " << fh.notes);
+    CHECK(fh.inertia == fp.inertia);
+    CHECK(fh.stage == fp.stage);
+    CHECK(hinted.bordered_rows() == plain.bordered_rows());
+    if (fp.inertia == Inertia::correct && fh.inertia == Inertia::correct) {
+      QpSolution sp = make_solution(q), sh = make_solution(q);
+      plain.solve(q, sp);
+      hinted.solve(q, sh);
+      CHECK(rel_diff(sh, sp) == 0.0);
+    }
+    return fp.inertia;
+  };
+  SECTION("convex only with the last stage's rows: the hint does not make it fail") {
+    auto dims = uniform_dims(5, 3, 3, 0, 3);
+    StageQp qp = random_qp(dims, 0, 24);
+    qp[5].H = -10.0 * Eigen::MatrixXd::Identity(3, 3);
+    qp[5].G.setIdentity();
+    CHECK(same(qp) == Inertia::correct);
+  }
+  SECTION("convex with a border: the hint costs a recursion, the border is still used") {
+    auto dims = uniform_dims(6, 3, 2, 1, 2);
+    StageQp qp = random_qp(dims, 1, 25);
+    CHECK(same(qp) == Inertia::correct);
+    RiccatiSolver r(qp);
+    r.expect_wrong_inertia();
+    REQUIRE(r.factor(qp).inertia == Inertia::correct);
+    CHECK(r.bordered_rows() == 2);
+  }
+  SECTION("random indefinite shifts, last-stage rows, rows pushed back") {
+    int correct = 0, not_pd = 0;
+    for (unsigned seed = 0; seed < 60; ++seed) {
+      std::mt19937 rng(seed);
+      auto dims = uniform_dims(5, 3, 2, seed % 2, 1 + seed % 3);
+      dims[2].ng = seed % 3 == 0 ? 1 : 0;
+      StageQp q = random_qp(dims, static_cast<int>(seed % 3 == 1), 2000 + seed);
+      if (dims[2].ng > 0) state_rows(q, 2, rng);
+      std::uniform_int_distribution<int> stage(0, 5);
+      std::uniform_real_distribution<double> shift(0.0, 3.0);
+      for (int j = 0; j < 2; ++j) q[stage(rng)].H.diagonal().array() -= shift(rng);
+      INFO("seed " << seed);
+      (same(q) == Inertia::correct ? correct : not_pd) += 1;
+    }
+    CHECK(correct > 5);
+    CHECK(not_pd > 5);
+  }
+}
+
 TEST_CASE("RiccatiSolver rejects bad input", "[stageqp][riccati]") {
   const StageQp qp = random_qp(uniform_dims(3, 2, 1, 0, 0), 0, 90);
   CHECK_THROWS_WITH(RiccatiSolver({{2, 1, 0}, {2, 1, 0}}, 0), Catch::Contains("last stage"));

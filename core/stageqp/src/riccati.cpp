@@ -459,7 +459,13 @@ FactorInfo RiccatiSolver::factor(const StageQp& qp) {
   border_ = 0;
   const int K = static_cast<int>(dims_.size()) - 1;
   const int ngK = dims_.back().ng;
-  if (opt_.border_last_rows && ngK > 0 && recursion(qp, true).inertia == Inertia::correct) {
+  const bool border = opt_.border_last_rows && ngK > 0;
+  if (std::exchange(expect_wrong_, false) && border) {
+    // Negative curvature found with every row in the recursion is the full matrix's inertia.
+    const FactorInfo info = recursion(qp, false);
+    if (info.inertia == Inertia::not_positive_definite) return info;
+  }
+  if (border && recursion(qp, true).inertia == Inertia::correct) {
     // dw_K/dnu: the solutions for h_K = G_K' e_i and no other right-hand side.
     Work& w = *w_;
     const QpStage& qK = qp[K];

@@ -54,8 +54,7 @@ class AddElapsed {
 std::unique_ptr<stageqp::KktSolver> Method::make_kkt(const stageqp::StageQp& shape) const {
   if (o_.kkt_solver == "riccati")
     return std::make_unique<stageqp::RiccatiSolver>(
-        shape, stageqp::RiccatiOptions{.rank_tol = o_.rank_tol,
-                                       .border_last_rows = o_.border_terminal_rows});
+        shape, stageqp::RiccatiOptions{.rank_tol = o_.rank_tol, .border_last_rows = border_rows_});
   return std::make_unique<stageqp::DenseKktSolver>(shape);  // its own tolerances
 }
 
@@ -609,6 +608,7 @@ stageqp::FactorInfo Method::factor_system() {
 bool Method::factor_with_correction() {
   augmented_ = false;
   if (!factor_inertia_corrected()) return false;
+  if (!terminal_decided_ && !soft_) decide_terminal_rows();
   if (o_.equality_rows == Settings::Rows::augmented && !soft_) factor_augmented();
   return true;
 }
@@ -650,6 +650,9 @@ bool Method::factor_inertia_corrected() {
   delta_w_ = 0;
   delta_c_ = 0;
   use(false);
+  // After a system that needed delta_w the unperturbed trial nearly always fails (the jump: 533
+  // of 540 times), which the recursion can then find at half the cost.
+  if (std::exchange(needed_delta_w_, false)) kkt_->expect_wrong_inertia();
   stageqp::FactorInfo info = factor();
   if (info.inertia == stageqp::Inertia::correct) return true;
   if (info.inertia == stageqp::Inertia::rank_deficient) {
@@ -675,6 +678,7 @@ bool Method::factor_inertia_corrected() {
           "\n");
     if (info.inertia == stageqp::Inertia::correct) {
       delta_w_last_ = delta_w_;
+      needed_delta_w_ = true;
       return true;
     }
     if (info.inertia == stageqp::Inertia::rank_deficient && !soft_) {
@@ -690,6 +694,42 @@ bool Method::factor_inertia_corrected() {
     delta_w_ *= delta_w_last_ == 0 ? o_.perturb_inc_fact_first : o_.perturb_inc_fact;
     if (delta_w_ > o_.max_hessian_perturbation) return false;
   }
+}
+
+// Pushed back, the last stage's rows cost nothing more than any stage's rows where the stage
+// before eliminates them: through pivots of the same kind as its own rows'. Where they travel
+// further back (fewer controls than rows, or rows that the controls reach only through several
+// integrations) their pivots shrink by about dt per stage, which the border avoids at the price
+// of ng_K sweeps per factorization and one more per solve (docs/stageqp.md).
+void Method::decide_terminal_rows() {
+  auto* ric = dynamic_cast<stageqp::RiccatiSolver*>(kkt_);
+  const int K = s_.n_stages() - 1;
+  if (!ric || ric->bordered_rows() == 0 || K < 1) {
+    // Nothing to decide (no rows at K, another KKT solver), or this factorization fell back to
+    // pushing them (a last stage convex only with its rows): decide at a later one.
+    terminal_decided_ = !ric || K < 1 || qp_->dims(K).ng == 0;
+    return;
+  }
+  terminal_decided_ = true;
+  const int own = ric->pushed_rows(K - 1);
+  stageqp::RiccatiOptions ro = ric->options();
+  ro.border_last_rows = false;
+  ric->set_options(ro);
+  if (factor_system().inertia == stageqp::Inertia::correct && ric->pushed_rows(K - 1) == own) {
+    border_rows_ = false;
+    for (System& sy : sys_)
+      if (auto* r = dynamic_cast<stageqp::RiccatiSolver*>(sy.kkt.get())) {
+        stageqp::RiccatiOptions o = r->options();
+        o.border_last_rows = false;
+        r->set_options(o);
+      }
+    if (o_.print_level >= 5) say("Terminal rows: pushed back (stage K-1 eliminates them)\n");
+    return;
+  }
+  ro.border_last_rows = true;
+  ric->set_options(ro);
+  factor_system();  // the border's factorization again (it was correct)
+  if (o_.print_level >= 5) say("Terminal rows: a border (they would be pushed past stage K-1)\n");
 }
 
 bool Method::direction() {

@@ -45,7 +45,15 @@ class Method {
  public:
   Method(const Settings& st, nlp::TimedProblem& p, nlp::StageStructure& s, const LogSink& log,
          const nlp::IterationCallback& cb)
-      : o_(st), p_(p), s_(s), log_(log), cb_(cb), n_(p.n_var()), m_(p.n_con()) {}
+      : o_(st),
+        p_(p),
+        s_(s),
+        log_(log),
+        cb_(cb),
+        n_(p.n_var()),
+        m_(p.n_con()),
+        border_rows_(st.terminal_rows != Settings::Terminal::push),
+        terminal_decided_(st.terminal_rows != Settings::Terminal::automatic) {}
 
   nlp::Result run(const nlp::Point* warm);
 
@@ -78,6 +86,10 @@ class Method {
   bool direction();
   bool factor_with_correction();
   bool factor_inertia_corrected();
+  // terminal_rows: auto, at the first hard system factored with the right inertia: the same
+  // system with the last stage's rows pushed back; kept (and used from then on) if stage K-1
+  // then pushes no more rows to K-2 than with the border, i.e. it eliminates them all.
+  void decide_terminal_rows();
   bool factor_augmented();  // the penalized system, if positive definite (then selected)
   void use_hard_rows();
   void build_condensed(bool with_hessian_terms);
@@ -185,6 +197,10 @@ class Method {
   VectorXd diag_, row_weight_, qp_grad_, row_shift_, sigma_s_;
   VectorXd ybar_;  // the condensed equality rows' multiplier estimate (soft shapes)
   double delta_w_ = 0, delta_c_ = 0, delta_w_last_ = 0;
+  bool needed_delta_w_ = false;  // the last inertia correction ended with delta_w > 0
+  // The last stage's rows as a border (terminal_rows; auto: until decide_terminal_rows()).
+  bool border_rows_;
+  bool terminal_decided_;
   Shape shape_ = Shape::hard;
   bool soft_ = false;       // shape_ != hard: the equality rows are condensed
   bool augmented_ = false;  // soft_ for equality_rows: augmented (solved to the hard rows)

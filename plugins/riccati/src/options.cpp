@@ -157,10 +157,12 @@ const nlp::OptionTable& option_table() {
                               "After three factorizations in a row rejected their first "
                               "refinement step, refine only every this many factorizations "
                               "(1: always)"),
-          OptionInfo::choice("terminal_rows", {"border", "push"},
+          OptionInfo::choice("terminal_rows", {"auto", "border", "push"},
                              "border: the last stage's rows get their multipliers from a Schur "
                              "complement beside the recursion; push: pushed back through the "
-                             "dynamics like other state rows"),
+                             "dynamics like other state rows; auto: push when the first "
+                             "factorization shows that the stage before eliminates them all, "
+                             "border otherwise"),
           OptionInfo::choice("equality_rows", {"hard", "augmented", "auto"},
                              "hard: the stage recursion eliminates them (rank decisions in u); "
                              "augmented: also condensed as penalties 1/augmented_delta, their "
@@ -269,7 +271,10 @@ Settings read_settings(const nlp::OptionMap& o) {
                                                        std::to_string(s.max_refinement_steps) +
                                                        ")");
   s.rank_tol = real(o, "rank_tol");
-  s.border_terminal_rows = text(o, "terminal_rows") == "border";
+  const std::string terminal = text(o, "terminal_rows");
+  s.terminal_rows = terminal == "border" ? Settings::Terminal::border
+                    : terminal == "push" ? Settings::Terminal::push
+                                         : Settings::Terminal::automatic;
   const std::string rows = text(o, "equality_rows");
   s.equality_rows = rows == "hard"        ? Settings::Rows::hard
                     : rows == "augmented" ? Settings::Rows::augmented

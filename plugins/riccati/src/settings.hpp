@@ -47,7 +47,7 @@ struct Settings {
   int min_refinement_steps, max_refinement_steps;
   double refinement_tol;
   int refinement_trial_interval;
-  bool border_terminal_rows;
+  enum class Terminal { automatic, border, push } terminal_rows;
   enum class Rows { hard, augmented, automatic } equality_rows;
   double augmented_delta;
   int print_level;

@@ -29,6 +29,12 @@
 // singular, factor() falls back to the recursion with the rows pushed back, and its verdict
 // stands. docs/stageqp.md, "Accuracy with terminal rows".
 //
+// After expect_wrong_inertia() the next factor() runs the recursion with the rows pushed back
+// first, and its verdict `not_positive_definite` is final: it is the inertia of the whole
+// matrix, so the border recursion, which would fail as well and then be followed by that one,
+// is skipped. Any other outcome goes on as above. The factorizations that succeed are those of
+// the usual order; only the order of the failing ones' work changes (docs/stageqp.md).
+//
 // All memory is sized in the constructor: factor() and solve() do not allocate (tested), also
 // when factor() fails.
 #pragma once
@@ -69,6 +75,7 @@ class RiccatiSolver final : public KktSolver {
   RiccatiSolver& operator=(RiccatiSolver&&) noexcept;
 
   FactorInfo factor(const StageQp& qp) override;
+  void expect_wrong_inertia() override { expect_wrong_ = true; }
   void solve(const StageQp& qp, QpSolution& out) override;
 
   // Diagnostics of the last factor(), for logs and tests.
@@ -95,6 +102,7 @@ class RiccatiSolver final : public KktSolver {
   std::vector<Step> st_;     // one per stage, then the stage-0 problem on x~_0
   std::unique_ptr<Work> w_;  // temporaries shared by the stages
   bool factored_ = false;
+  bool expect_wrong_ = false;      // expect_wrong_inertia() was called for the next factor()
   int border_ = 0;                 // rows of the last stage kept as a border by the last factor()
   std::array<char, 160> notes_{};  // the last failure's FactorInfo::notes
 };

@@ -112,6 +112,11 @@ class KktSolver {
   // Factors the KKT matrix of qp (reads H, A, B, P, G; not h, b, g). qp must have the shape the
   // solver was made for.
   virtual FactorInfo factor(const StageQp& qp) = 0;
+  // A hint for the next factor() only: the caller expects the inertia to be wrong (an inertia
+  // correction's unperturbed trial after an iteration that needed a perturbation). A solver that
+  // has several ways to its verdict may then take the one that fails cheapest first. The
+  // default ignores it.
+  virtual void expect_wrong_inertia() {}
   // Solves for the right-hand side of qp (reads h, b, g) with the last factorization, which must
   // have been `correct`. May be called several times per factorization (second-order corrections).
   virtual void solve(const StageQp& qp, QpSolution& out) = 0;
