@@ -113,7 +113,7 @@ TEST_CASE("riccati solver: B1 at N = 3200, its final state a border of the recur
   // Pushed back through the dynamics, the cart-pole's fixed final state is eliminated through
   // pivots of order dt^3 and the multipliers lose digits: the last iterations then stall on the
   // dual infeasibility (28 iterations to the acceptable level against Ipopt's 14 to tol). As a
-  // border (the default) the iterates are Ipopt's.
+  // border (what terminal_rows: auto chooses here) the iterates are Ipopt's.
   const std::vector<std::string> n3200 = {"horizon.intervals=3200"};
   const nlp::Result border = compare_with_ipopt("benchmarks/problems/cart_pole.yaml", n3200);
   Loaded l = load("benchmarks/problems/cart_pole.yaml", n3200);
