@@ -364,10 +364,9 @@ belay_cli_test(solve-threads-range 2
   MATCH "--threads")
 
 # The riccati solver at a tolerance it cannot reach (the chain, tol 1e-15): its line search
-# fails at round-off level, Ipopt's soft restoration step (the default factor 0.9999, as in Ipopt)
-# is taken once ('s'), and at the next failure the solve ends at that acceptable point instead of
-# starting a restoration phase; with the soft restoration turned off (factor 0) it ends there
-# without the soft step. Round-off decides these paths, so both runs fix what changes it: the chain's
+# fails at round-off level, Ipopt's soft restoration step (turned on, as in Ipopt) is taken once
+# ('s'), and at the next failure the solve ends at that acceptable point instead of starting a
+# restoration phase. Round-off decides these paths, so both runs fix what changes it: the chain's
 # end-point rows as a border (terminal_rows auto would push them back).
 belay_cli_test(riccati-soft-restoration 0
   ARGS solve ${PROJECT_SOURCE_DIR}/benchmarks/problems/hanging_chain_n4.yaml --set solver.plugin=riccati
@@ -378,7 +377,7 @@ belay_cli_test(riccati-soft-restoration 0
         "Solved_To_Acceptable_Level after 25 iterations")
 belay_cli_test(riccati-no-soft-restoration 0
   ARGS solve ${PROJECT_SOURCE_DIR}/benchmarks/problems/hanging_chain_n4.yaml --set solver.plugin=riccati
-       --set solver.options.terminal_rows=border --set solver.options.soft_resto_pderror_reduction_factor=0
+       --set solver.options.terminal_rows=border
        --set solver.options.tol=1e-15 -o ${CMAKE_CURRENT_BINARY_DIR}/riccati-no-soft-restoration
   MATCH "Restoration phase called at an acceptable point" "Solved_To_Acceptable_Level after 24 iterations")
 

@@ -103,9 +103,11 @@ const nlp::OptionTable& option_table() {
           OptionInfo::real("jacobian_regularization_exponent", 0.25, 0, inf,
                            "See jacobian_regularization_value"),
           // Restoration.
-          OptionInfo::real("soft_resto_pderror_reduction_factor", 0.9999, 0, inf,
+          // Ipopt's default is 0.9999. Off here: on the rappelling climb and the gap's first
+          // stage its steps (alpha about 1e-3) led to worse ends (docs/riccati.md).
+          OptionInfo::real("soft_resto_pderror_reduction_factor", 0, 0, inf,
                            "Soft restoration: the primal-dual error must fall by this factor "
-                           "(0: no soft restoration phase)"),
+                           "(0: no soft restoration phase; Ipopt's default is 0.9999)"),
           OptionInfo::integer("max_soft_resto_iters", 10, 0, int_max,
                               "Soft restoration steps in a row before a restoration phase"),
           OptionInfo::real("required_infeasibility_reduction", 0.9, 0, 1,
