@@ -420,6 +420,17 @@ TEST_CASE("Riccati: expect_wrong_inertia() changes no verdict and no solution",
     REQUIRE(r.factor(qp).inertia == Inertia::correct);
     CHECK(r.bordered_rows() == 2);
   }
+  SECTION("the dense solver takes the hint and ignores it") {
+    auto dims = uniform_dims(4, 3, 2, 1, 2);
+    StageQp qp = random_qp(dims, 0, 26);
+    DenseKktSolver plain(qp), hinted(qp);
+    hinted.expect_wrong_inertia();
+    CHECK(hinted.factor(qp).inertia == plain.factor(qp).inertia);
+    qp[2].H.diagonal().array() -= 50.0;  // not convex: the same verdict either way
+    hinted.expect_wrong_inertia();
+    CHECK(hinted.factor(qp).inertia == Inertia::not_positive_definite);
+    CHECK(plain.factor(qp).inertia == Inertia::not_positive_definite);
+  }
   SECTION("random indefinite shifts, last-stage rows, rows pushed back") {
     int correct = 0, not_pd = 0;
     for (unsigned seed = 0; seed < 60; ++seed) {
