@@ -711,23 +711,23 @@ void Method::decide_terminal_rows() {
     return;
   }
   terminal_decided_ = true;
-  const int own = ric->pushed_rows(K - 1);
-  stageqp::RiccatiOptions ro = ric->options();
-  ro.border_last_rows = false;
-  ric->set_options(ro);
-  if (factor_system().inertia == stageqp::Inertia::correct && ric->pushed_rows(K - 1) == own) {
-    border_rows_ = false;
+  // Every system's solver (and those made later) follows border_rows_.
+  auto use_border = [&](bool border) {
+    border_rows_ = border;
     for (System& sy : sys_)
       if (auto* r = dynamic_cast<stageqp::RiccatiSolver*>(sy.kkt.get())) {
         stageqp::RiccatiOptions o = r->options();
-        o.border_last_rows = false;
+        o.border_last_rows = border;
         r->set_options(o);
       }
+  };
+  const int own = ric->pushed_rows(K - 1);
+  use_border(false);
+  if (factor_system().inertia == stageqp::Inertia::correct && ric->pushed_rows(K - 1) == own) {
     if (o_.print_level >= 5) say("Terminal rows: pushed back (stage K-1 eliminates them)\n");
     return;
   }
-  ro.border_last_rows = true;
-  ric->set_options(ro);
+  use_border(true);
   factor_system();  // the border's factorization again (it was correct)
   if (o_.print_level >= 5) say("Terminal rows: a border (they would be pushed past stage K-1)\n");
 }
