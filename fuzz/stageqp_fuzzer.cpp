@@ -116,12 +116,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     s.H = (0.5 * (s.H + s.H.transpose())).eval();  // the solvers read a symmetric H
     for (auto* m : {&s.A, &s.B, &s.P, &s.G}) fill(*m, in, moderate);
     for (auto* v : {&s.h, &s.b, &s.g}) fill(*v, in, moderate);
+    // Some stages' first rows without a control part (state rows: pushed back, or a border).
+    const StageDims& d = qp.dims(k);
+    if (d.ng > 0 && d.nu > 0 && in.below(3) == 0)
+      s.G.block(0, d.nx, (d.ng + 1) / 2, d.nu).setZero();
   }
   RiccatiOptions ro;
   const double tolerances[] = {1e-8, 0.0, 1e-4, 1e-14};
   ro.rank_tol = tolerances[in.below(4)];
   ro.pivot_tol = tolerances[in.below(4)];
   ro.border_last_rows = in.below(2) == 0;
+  const double weak[] = {0.0, 0.5, 1.0};
+  ro.weak_row_tol = weak[in.below(3)];
   const bool hint = in.below(2) == 0;
   RiccatiSolver riccati(qp, ro);
   exercise(riccati, qp, moderate, hint);

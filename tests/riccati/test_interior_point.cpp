@@ -368,4 +368,25 @@ TEST_CASE("riccati solver: the short rappelling jump as Ipopt solves it", "[ricc
     return t.back() - t.front();
   };
   CHECK(std::abs(horizon(rc) - horizon(ip)) <= 1e-5);
+  // With the weak state rows as a border (weak_row_tol): the same optimum, and the summary says
+  // how many rows it bordered: at least the plane and wall-normal velocity rows of both feet at
+  // the touch-down (4), at most max_weak_rows (32). (It finds 6.)
+  nlp::OptionMap ow = o;
+  ow["weak_row_tol"] = 0.05;
+  ow["print_level"] = 5L;
+  riccati::InteriorPoint weak(ow);
+  std::string log;
+  weak.set_log_sink([&](std::string_view t) { log += t; });
+  const nlp::Result rw = weak.solve(l.nlp());
+  INFO("weak_row_tol 0.05: " << rw.stats.status << " " << rw.stats.iterations
+                             << " it, f = " << rw.stats.objective);
+  CHECK(rw.stats.status == ip.stats.status);
+  CHECK(std::abs(rw.stats.objective - ip.stats.objective) <= 1e-6 * std::abs(ip.stats.objective));
+  CHECK(std::abs(horizon(rw) - horizon(ip)) <= 1e-5);
+  const std::string key = "Weak state rows kept as a border (weak_row_tol): up to ";
+  const auto at = log.find(key);
+  REQUIRE(at != std::string::npos);
+  const int bordered = std::stoi(log.substr(at + key.size()));
+  CHECK(bordered >= 4);
+  CHECK(bordered <= 32);
 }

@@ -75,6 +75,34 @@ TEST_CASE("RiccatiSolver::factor and solve do not allocate", "[stageqp][alloc]")
   CHECK(nr == 0);
 }
 
+TEST_CASE("RiccatiSolver with weak state rows as a border does not allocate", "[stageqp][alloc]") {
+  // Stage 5's four state rows reached through a weak B_4 (weak_row_tol), and the last stage's
+  // two rows: six lanes of the border, selected again at every factor().
+  auto dims = uniform_dims(12, 6, 3, 1, 2);
+  dims[5].ng = 4;
+  StageQp qp = random_qp(dims, 1, 6);
+  qp[5].G.middleCols(6, 3).setZero();
+  qp[5].G.rightCols(1).setZero();  // state rows: no control and no p part
+  qp[4].B *= 1e-4;
+  RiccatiSolver solver(qp, RiccatiOptions{.weak_row_tol = 1e-2});
+  QpSolution s = make_solution(qp);
+  REQUIRE(solver.factor(qp).inertia == Inertia::correct);
+  REQUIRE(solver.weak_border_rows() == 4);
+  solver.solve(qp, s);
+  FactorInfo info;
+  const long n = count([&] {
+    for (int rep = 0; rep < 3; ++rep) {
+      info = solver.factor(qp);
+      solver.solve(qp, s);
+      qp[3].h(0) += 1.0;
+      solver.solve(qp, s);
+    }
+  });
+  CHECK(info.inertia == Inertia::correct);
+  CHECK(n == 0);
+  CHECK(kkt_residual(qp, s) < 1e-8);
+}
+
 TEST_CASE("RiccatiSolver::factor does not allocate when it fails either", "[stageqp][alloc]") {
   // An inertia correction factors several times per iteration, and most of those fail: the
   // failure's notes point into the solver instead of being a new string each time. With and

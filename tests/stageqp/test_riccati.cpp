@@ -43,9 +43,9 @@ double rel_diff(const QpSolution& a, const QpSolution& b) {
 
 // Both solvers factor qp (correct inertia expected), then solve three right-hand sides; the
 // solutions agree to 1e-9 relative and satisfy the KKT conditions.
-void check_against_dense(StageQp qp, unsigned seed) {
+void check_against_dense(StageQp qp, unsigned seed, RiccatiOptions options = {}) {
   DenseKktSolver dense(qp);
-  RiccatiSolver riccati(qp);
+  RiccatiSolver riccati(qp, options);
   const FactorInfo fd = dense.factor(qp);
   const FactorInfo fr = riccati.factor(qp);
   INFO("dense: " << fd.notes << " riccati: " << fr.notes);
@@ -218,6 +218,85 @@ TEST_CASE("Riccati: the last stage's rows as a border", "[stageqp][riccati]") {
     CHECK(r.bordered_rows() == 0);
     CHECK(r.pushed_rows(5) == 3);
     check_against_dense(qp, 12);
+  }
+}
+
+TEST_CASE("Riccati: weak state rows as a border", "[stageqp][riccati][border]") {
+  // Two state rows at stage 5 that the controls of stage 4 reach only through B_4 * 1e-4 (a
+  // foot put on the wall, reached through dt^2): pushed back they are eliminated through pivots
+  // of that order; with weak_row_tol they get their multipliers from the Schur complement.
+  std::mt19937 rng(41);
+  auto dims = uniform_dims(8, 4, 2, 0, 1);
+  dims[5].ng = 2;
+  dims[2].ng = 1;  // a row in u on the way
+  for (const int np : {0, 1}) {
+    INFO("np = " << np);
+    StageQp qp = random_qp(dims, np, 42);
+    state_rows(qp, 5, rng);
+    qp[4].B *= 1e-4;
+    RiccatiSolver plain(qp), weak(qp, RiccatiOptions{.weak_row_tol = 1e-2});
+    REQUIRE(plain.factor(qp).inertia == Inertia::correct);
+    REQUIRE(weak.factor(qp).inertia == Inertia::correct);
+    CHECK(plain.weak_border_rows() == 0);
+    CHECK(plain.pushed_rows(5) == 2);
+    CHECK(weak.weak_border_rows() == 2);
+    CHECK(weak.pushed_rows(5) == 0);   // kept out of the recursion
+    CHECK(weak.bordered_rows() == 1);  // the last stage's row, a border as well
+    // A tolerance below their weakness (about 1e-4) keeps them in the recursion.
+    RiccatiSolver strict(qp, RiccatiOptions{.weak_row_tol = 1e-6});
+    REQUIRE(strict.factor(qp).inertia == Inertia::correct);
+    CHECK(strict.weak_border_rows() == 0);
+    {
+      INFO("weak rows bordered");
+      check_against_dense(qp, 43, RiccatiOptions{.weak_row_tol = 1e-2});
+    }
+    {
+      INFO("weak rows bordered, last rows pushed");
+      check_against_dense(qp, 44, RiccatiOptions{.border_last_rows = false, .weak_row_tol = 1e-2});
+    }
+    // Pushed back (the default) the rows are eliminated through those pivots: the solution is
+    // right to about 1e-7 only, and the border is at least ten times closer to the dense one.
+    {
+      DenseKktSolver dense(qp);
+      REQUIRE(dense.factor(qp).inertia == Inertia::correct);
+      QpSolution sd = make_solution(qp), sp = make_solution(qp), sw = make_solution(qp);
+      dense.solve(qp, sd);
+      plain.solve(qp, sp);
+      weak.solve(qp, sw);
+      const double e_pushed = rel_diff(sp, sd), e_border = rel_diff(sw, sd);
+      INFO("pushed back: " << e_pushed << ", border: " << e_border);
+      CHECK(e_pushed < 1e-5);
+      CHECK(e_border < 0.1 * e_pushed);
+    }
+    // The same state directions at stage 4 (a holonomic constraint at every node): the rows
+    // of stage 5 are not new there and stay in the recursion.
+    StageQp with4(
+        [&] {
+          auto d = dims;
+          d[4].ng = 2;
+          return d;
+        }(),
+        np);
+    for (int k = 0; k < with4.n_stages(); ++k) {
+      const int ng = with4.dims(k).ng;
+      with4[k].H = qp[k].H, with4[k].h = qp[k].h;
+      with4[k].A = qp[k].A, with4[k].B = qp[k].B, with4[k].P = qp[k].P, with4[k].b = qp[k].b;
+      if (k != 4) {
+        with4[k].G = qp[k].G, with4[k].g = qp[k].g;
+      } else {
+        with4[4].G.setZero();
+        with4[4].G.leftCols(4) = 2.0 * qp[5].G.leftCols(4);
+        with4[4].g = random_matrix(rng, ng, 1);
+      }
+    }
+    RiccatiSolver covered(with4, RiccatiOptions{.weak_row_tol = 1e-2}), as_before(with4);
+    REQUIRE(covered.factor(with4).inertia == Inertia::correct);
+    REQUIRE(as_before.factor(with4).inertia == Inertia::correct);
+    CHECK(covered.weak_border_rows() == 0);
+    QpSolution a = make_solution(with4), b = make_solution(with4);
+    covered.solve(with4, a);
+    as_before.solve(with4, b);
+    CHECK(rel_diff(a, b) == 0.0);  // the same factorization, bit for bit
   }
 }
 

@@ -81,6 +81,7 @@ struct RiccatiSolver::Step {
   // pushed rows Γ x~ + γ = 0 (Γ = the last rows of E's x part, γ = the last entries of dt).
   MatrixXd P;
   VectorXd pv, xt, u, eta;  // eta: the multipliers of the pushed rows
+  VectorXd hb;              // solve(): the border rows' G' nu on x~ (their stage's addition to h)
 
   void size(int nv_, int nx_, int mmax_) {
     nv = nv_, nx = nx_, mmax = mmax_;
@@ -354,11 +355,13 @@ struct RiccatiSolver::Work {
   MatrixXd At, Bt, PA, PB, Q;  // A~, B~ (nx~_{k+1} x nx~_k, x nu), P A~, P B~, Q̄
   VectorXd q, v;
   Scratch sc;
-  // The border of the last stage's rows: dw_K/dnu (nw_K x ng_K), S = G_K dw_K/dnu, the Cholesky
-  // of -S (in `schur`'s C).
-  MatrixXd WK, SK;
+  // The border (the last stage's rows, weak state rows): S = C' dw/dnu over its lanes, the
+  // Cholesky of -S (in `schur`'s C), and nu.
+  MatrixXd SK;
   Step schur;
-  VectorXd hK, nuK;  // h_K's addition (G_K' e_i in factor(), G_K' nu in solve()), and nu
+  VectorXd nuK;
+  VectorXd sel;    // select_border()'s products of a row with the stage before's A and B
+  MatrixXd basis;  // select_border(): an orthonormal basis of the stage before's state rows
   // border_sweeps(): per lane (one per border row) the cost-to-go's vector and the pushed rows'
   // right-hand side of the stage after (pv, dt: `n` the one read, `c` the one written), the
   // states of the stage (xt), and per stage the feedforward terms (kv).
@@ -394,6 +397,7 @@ RiccatiSolver::RiccatiSolver(std::vector<StageDims> dims, int np, RiccatiOptions
     s.xt = VectorXd::Zero(nxt);
     s.u = VectorXd::Zero(d.nu);
     s.eta = VectorXd::Zero(nxt);
+    s.hb = VectorXd::Zero(nxt);
     mx = std::max(mx, nxt);
     mu = std::max(mu, d.nu);
   }
@@ -413,18 +417,30 @@ RiccatiSolver::RiccatiSolver(std::vector<StageDims> dims, int np, RiccatiOptions
   w.sc.Wz = MatrixXd::Zero(nvmax, nvmax);
   w.sc.Wx = MatrixXd::Zero(nvmax, mx);
   const StageDims& last = dims_.back();
-  const int nwK = last.nx + np_;
-  w.WK = MatrixXd::Zero(nwK, last.ng);
-  w.SK = MatrixXd::Zero(last.ng, last.ng);
-  w.schur.size(last.ng, 0, 0);
-  w.hK = VectorXd::Zero(nwK);
-  w.nuK = VectorXd::Zero(last.ng);
+  // The border's lanes: the last stage's rows and up to max_weak_rows weak rows.
+  int interior = 0;
+  for (int k = 1; k + 1 < n; ++k) interior += dims_[static_cast<std::size_t>(k)].ng;
+  max_lanes_ = last.ng + std::min(std::max(opt_.max_weak_rows, 0), interior);
+  const int L = max_lanes_;
+  w.SK = MatrixXd::Zero(L, L);
+  w.schur.size(L, 0, 0);
+  w.nuK = VectorXd::Zero(L);
+  w.sel = VectorXd::Zero(std::max(std::max(mx, mu), 1));
+  int ngmax = 1;
+  for (const StageDims& d : dims_) ngmax = std::max(ngmax, d.ng);
+  w.basis = MatrixXd::Zero(std::min(ngmax, std::max(mx, 1)), std::max(mx, 1));
   int mmax = 0;
   for (const Step& s : st_) mmax = std::max(mmax, s.mmax);
-  for (MatrixXd* m : {&w.pv_n, &w.pv_c, &w.xt}) *m = MatrixXd::Zero(mx, last.ng);
-  for (MatrixXd* m : {&w.dt_n, &w.dt_c}) *m = MatrixXd::Zero(mmax, last.ng);
+  for (MatrixXd* m : {&w.pv_n, &w.pv_c, &w.xt}) *m = MatrixXd::Zero(mx, L);
+  for (MatrixXd* m : {&w.dt_n, &w.dt_c}) *m = MatrixXd::Zero(mmax, L);
   w.kv.resize(st_.size());
-  for (std::size_t k = 0; k < st_.size(); ++k) w.kv[k] = MatrixXd::Zero(st_[k].nv, last.ng);
+  for (std::size_t k = 0; k < st_.size(); ++k) w.kv[k] = MatrixXd::Zero(st_[k].nv, L);
+  lane_.reserve(static_cast<std::size_t>(L));
+  bmask_.resize(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k)
+    bmask_[static_cast<std::size_t>(k)].assign(
+        static_cast<std::size_t>(dims_[static_cast<std::size_t>(k)].ng), 0);
+  nb_.assign(static_cast<std::size_t>(n), 0);
 }
 
 RiccatiSolver::~RiccatiSolver() = default;
@@ -453,31 +469,108 @@ FactorInfo RiccatiSolver::fail(Inertia what, int k, const char* why) {
   return info;
 }
 
+int RiccatiSolver::select_border(const StageQp& qp) {
+  Work& w = *w_;
+  const int K = static_cast<int>(dims_.size()) - 1;
+  lane_.clear();
+  for (int k = 0; k <= K; ++k) {
+    std::fill(bmask_[static_cast<std::size_t>(k)].begin(),
+              bmask_[static_cast<std::size_t>(k)].end(), 0);
+    nb_[static_cast<std::size_t>(k)] = 0;
+  }
+  auto add = [&](int k, int i) {
+    lane_.push_back({k, i});
+    bmask_[static_cast<std::size_t>(k)][static_cast<std::size_t>(i)] = 1;
+    ++nb_[static_cast<std::size_t>(k)];
+  };
+  const int ngK = dims_.back().ng;
+  if (opt_.border_last_rows)
+    for (int i = 0; i < ngK; ++i) add(K, i);
+  if (!(opt_.weak_row_tol > 0)) return static_cast<int>(lane_.size());
+  // At most max_weak_rows, and what the buffers were sized for.
+  const int weak_cap = std::min(std::max(opt_.max_weak_rows, 0), max_lanes_ - ngK);
+  const int np = np_;
+  // An orthonormal basis of a stage's state rows (their x parts), by modified Gram-Schmidt into
+  // the work's rows; rows that add less than 1e-6 of their norm are dropped.
+  auto state_row_basis = [&](const QpStage& q, const StageDims& d) {
+    int nb = 0;
+    for (int r = 0; r < d.ng && nb < d.nx; ++r) {
+      if (d.nu > 0 && !q.G.row(r).segment(d.nx, d.nu).isZero(0)) continue;
+      auto v = w.basis.row(nb).head(d.nx);
+      v = q.G.row(r).head(d.nx);
+      const double n0 = v.norm();
+      if (!(n0 > 0) || !std::isfinite(n0)) continue;
+      for (int b = 0; b < nb; ++b)
+        v -= v.dot(w.basis.row(b).head(d.nx)) * w.basis.row(b).head(d.nx);
+      const double n1 = v.norm();
+      if (n1 > 1e-6 * n0) {
+        v /= n1;
+        ++nb;
+      }
+    }
+    return nb;
+  };
+  int basis_stage = -1, nbasis = 0;
+  for (int k = 1; k < K; ++k) {
+    const StageDims& d = dims_[static_cast<std::size_t>(k)];
+    const StageDims& dm = dims_[static_cast<std::size_t>(k) - 1];
+    const QpStage& q = qp[k];
+    const QpStage& qm = qp[k - 1];
+    for (int i = 0; i < d.ng && static_cast<int>(lane_.size()) - nb_.back() < weak_cap; ++i) {
+      if (d.nu > 0 && !q.G.row(i).segment(d.nx, d.nu).isZero(0)) continue;  // a control part
+      if (np > 0 && !q.G.row(i).tail(np).isZero(0)) continue;  // on p as well: not a state row
+      const auto gx = q.G.row(i).head(d.nx);
+      // How strongly the controls of stage k-1 reach it, against its states.
+      auto vb = w.sel.head(dm.nu);
+      vb.noalias() = qm.B.transpose() * gx.transpose();
+      const double wb = dm.nu > 0 ? vb.cwiseAbs().maxCoeff() : 0.0;
+      auto va = w.sel.head(dm.nx);
+      va.noalias() = qm.A.transpose() * gx.transpose();
+      const double wa = dm.nx > 0 ? va.cwiseAbs().maxCoeff() : 0.0;
+      if (!(wb > 0) || !(wb <= opt_.weak_row_tol * wa)) continue;
+      // Not new: (nearly) in the span of stage k-1's state rows.
+      if (basis_stage != k - 1) {
+        nbasis = state_row_basis(qm, dm);
+        basis_stage = k - 1;
+      }
+      bool covered = false;
+      if (dm.nx == d.nx && nbasis > 0) {
+        auto r = w.sel.head(d.nx);
+        r = gx.transpose();
+        for (int b = 0; b < nbasis; ++b)
+          r -= r.dot(w.basis.row(b).head(d.nx)) * w.basis.row(b).head(d.nx).transpose();
+        covered = r.squaredNorm() < 0.02 * gx.squaredNorm();
+      }
+      if (!covered) add(k, i);
+    }
+  }
+  return static_cast<int>(lane_.size());
+}
+
 FactorInfo RiccatiSolver::factor(const StageQp& qp) {
   detail::check_shape("RiccatiSolver::factor", qp, dims_, np_);
   factored_ = false;
-  border_ = 0;
-  const int K = static_cast<int>(dims_.size()) - 1;
-  const int ngK = dims_.back().ng;
-  const bool border = opt_.border_last_rows && ngK > 0;
+  border_ = border_terminal_ = 0;
+  const int lanes = select_border(qp);
+  const bool border = lanes > 0;
   if (std::exchange(expect_wrong_, false) && border) {
     // Negative curvature found with every row in the recursion is the full matrix's inertia.
     const FactorInfo info = recursion(qp, false);
     if (info.inertia == Inertia::not_positive_definite) return info;
   }
   if (border && recursion(qp, true).inertia == Inertia::correct) {
-    // dw_K/dnu: the solutions for h_K = G_K' e_i and no other right-hand side.
+    // S from the lanes' homogeneous solutions (h = C' e_l and no other right-hand side).
     Work& w = *w_;
-    const QpStage& qK = qp[K];
     factored_ = true;
     border_sweeps(qp);
-    w.SK.noalias() = qK.G * w.WK;
     // -S is symmetric positive semidefinite: definite unless the rows are dependent on the
     // dynamics and the other rows (then the pushed-back recursion below says so).
-    auto C = w.schur.C.topLeftCorner(ngK, ngK);
-    C = -0.5 * (w.SK + w.SK.transpose());
-    if (w.schur.cholesky(ngK, opt_.pivot_tol)) {
-      border_ = ngK;
+    auto SK = w.SK.topLeftCorner(lanes, lanes);
+    auto C = w.schur.C.topLeftCorner(lanes, lanes);
+    C = -0.5 * (SK + SK.transpose());
+    if (w.schur.cholesky(lanes, opt_.pivot_tol)) {
+      border_ = lanes;
+      border_terminal_ = nb_.back();
       return {};
     }
     factored_ = false;
@@ -505,10 +598,23 @@ FactorInfo RiccatiSolver::recursion(const StageQp& qp, bool border) {
     s.R = q.H.block(nx, nx, nu, nu);
     s.S.leftCols(nx) = q.H.block(nx, 0, nu, nx);
     s.S.rightCols(np) = q.H.block(nx, nx + nu, nu, np);
-    s.E.block(0, 0, ng, nu) = q.G.middleCols(nx, nu);
-    s.E.block(0, nu, ng, nx) = q.G.leftCols(nx);
-    s.E.block(0, nu + nx, ng, np) = q.G.rightCols(np);
-    s.m = border && k == K ? 0 : ng;
+    const int nbk = border ? nb_[static_cast<std::size_t>(k)] : 0;
+    const int own = ng - nbk;  // the border's rows stay out
+    if (nbk == 0) {
+      s.E.block(0, 0, ng, nu) = q.G.middleCols(nx, nu);
+      s.E.block(0, nu, ng, nx) = q.G.leftCols(nx);
+      s.E.block(0, nu + nx, ng, np) = q.G.rightCols(np);
+    } else {
+      const std::vector<char>& mask = bmask_[static_cast<std::size_t>(k)];
+      for (int r = 0, j = 0; r < ng; ++r) {
+        if (mask[static_cast<std::size_t>(r)]) continue;
+        s.E.row(j).head(nu) = q.G.row(r).segment(nx, nu);
+        s.E.row(j).segment(nu, nx) = q.G.row(r).head(nx);
+        s.E.row(j).segment(nu + nx, np) = q.G.row(r).tail(np);
+        ++j;
+      }
+    }
+    s.m = own;
     if (k < K) {
       const Step& n = st_[static_cast<std::size_t>(k) + 1];
       const int nx1 = dims_[static_cast<std::size_t>(k) + 1].nx, nxt1 = nx1 + np;
@@ -531,8 +637,8 @@ FactorInfo RiccatiSolver::recursion(const StageQp& qp, bool border) {
       // without states, or before one, skips it.)
       if (nxt > 0 && nxt1 > 0) Q.triangularView<Lower>() += At.transpose() * PA;
       const int ngam = n.pushed();
-      s.E.block(ng, 0, ngam, nu).noalias() = n.gamma_rows() * Bt;
-      s.E.block(ng, nu, ngam, nxt).noalias() = n.gamma_rows() * At;
+      s.E.block(own, 0, ngam, nu).noalias() = n.gamma_rows() * Bt;
+      s.E.block(own, nu, ngam, nxt).noalias() = n.gamma_rows() * At;
       s.m += ngam;
     }
     s.lu(opt_.rank_tol);
@@ -581,55 +687,80 @@ void RiccatiSolver::solve(const StageQp& qp, QpSolution& out) {
     throw std::logic_error("RiccatiSolver::solve: the last factor() was not `correct`");
   sweep(qp, false, out, border_ > 0);
   if (border_ == 0) return;
-  // The border: w_K(nu) = w_K + (dw_K/dnu) nu must satisfy G_K w_K(nu) + g_K = 0, so
-  // -S nu = G_K w_K + g_K; then one more sweep with h_K + G_K' nu. (Adding nu_i times the
-  // homogeneous solutions instead saves that sweep but cancels: its error scales with |nu| times
-  // their size, not with the solution's; docs/stageqp.md.)
+  // The border: with w(nu) = w + (dw/dnu) nu every border row c_l' w(nu) + g_l must be 0, so
+  // -S nu = C' w + g; then one more sweep with h + C nu. (Adding nu_l times the homogeneous
+  // solutions instead saves that sweep but cancels: its error scales with |nu| times their size,
+  // not with the solution's; docs/stageqp.md.)
   Work& w = *w_;
-  const QpStage& qK = qp[static_cast<int>(dims_.size()) - 1];
-  const int nx = dims_.back().nx;
-  w.nuK = qK.g;
-  w.nuK.noalias() += qK.G.leftCols(nx) * out.x.back();
-  w.nuK.noalias() += qK.G.rightCols(np_) * out.p;
+  const int np = np_;
+  auto nu = w.nuK.head(border_);
+  for (int l = 0; l < border_; ++l) {
+    const auto [k, i] = lane_[static_cast<std::size_t>(l)];
+    const QpStage& q = qp[k];
+    const int nx = dims_[static_cast<std::size_t>(k)].nx;
+    nu(l) = q.g(i) + q.G.row(i).head(nx).dot(out.x[static_cast<std::size_t>(k)]);
+    if (np > 0) nu(l) += q.G.row(i).tail(np).dot(out.p);
+  }
   const auto L = w.schur.C.topLeftCorner(border_, border_).triangularView<Lower>();
-  L.solveInPlace(w.nuK);
-  L.transpose().solveInPlace(w.nuK);
-  w.hK.noalias() = qK.G.transpose() * w.nuK;
+  L.solveInPlace(nu);
+  L.transpose().solveInPlace(nu);
+  for (int k = 0; k < static_cast<int>(dims_.size()); ++k)
+    if (nb_[static_cast<std::size_t>(k)] > 0) st_[static_cast<std::size_t>(k)].hb.setZero();
+  for (int l = 0; l < border_; ++l) {
+    const auto [k, i] = lane_[static_cast<std::size_t>(l)];
+    const QpStage& q = qp[k];
+    const int nx = dims_[static_cast<std::size_t>(k)].nx;
+    Step& s = st_[static_cast<std::size_t>(k)];
+    s.hb.head(nx) += nu(l) * q.G.row(i).head(nx).transpose();
+    if (np > 0) s.hb.tail(np) += nu(l) * q.G.row(i).tail(np).transpose();
+  }
   sweep(qp, true, out);
-  out.nu.back() = w.nuK;
+  for (int l = 0; l < border_; ++l) {
+    const auto [k, i] = lane_[static_cast<std::size_t>(l)];
+    out.nu[static_cast<std::size_t>(k)](i) = nu(l);
+  }
 }
 
-// dw_K/dnu column by column: for row i of G_K the solution with h_K = G_K' e_i and no other
-// right-hand side, of which only x_K and p are kept. Each column is computed with exactly the
-// operations of a homogeneous sweep() with h_K pushed, so the bits are the same; but the stages are
-// the outer loop and the columns (lanes) the inner one, so that a stage's matrices are read from
-// memory once for all of them rather than once per column (the sweeps are memory-bound).
+// dw/dnu lane by lane: for border row l (stage j, row i) the solution with h_j's x~ part =
+// c_l (the row's state and parameter part) and no other right-hand side; of it only S = C' dw/dnu
+// is kept. Each lane is computed with exactly the operations of a homogeneous sweep() with that h,
+// so the bits are the same; but the stages are the outer loop and the lanes the inner one, so
+// that a stage's matrices are read from memory once for all of them rather than once per lane
+// (the sweeps are memory-bound). Above its own stage a lane is zero.
 void RiccatiSolver::border_sweeps(const StageQp& qp) {
   Work& w = *w_;
   const int np = np_;
   const int K = static_cast<int>(dims_.size()) - 1;
-  const int lanes = dims_.back().ng;
-  const QpStage& qK = qp[K];
+  const int lanes = static_cast<int>(lane_.size());
   for (int k = K; k >= 0; --k) {
     Step& s = st_[static_cast<std::size_t>(k)];
     const StageDims& d = dims_[static_cast<std::size_t>(k)];
     const QpStage& q = qp[k];
-    const int nx = d.nx, ng = d.ng, nxt = nx + np;
+    const int nx = d.nx, nxt = nx + np;
+    const int own = d.ng - nb_[static_cast<std::size_t>(k)];
     const int nx1 = k < K ? dims_[static_cast<std::size_t>(k) + 1].nx : 0, nxt1 = nx1 + np;
     const int ngam = k < K ? st_[static_cast<std::size_t>(k) + 1].pushed() : 0;
     for (int l = 0; l < lanes; ++l) {
+      const auto [j, i] = lane_[static_cast<std::size_t>(l)];
+      if (k > j) {
+        w.pv_c.col(l).head(nxt).setZero();
+        w.dt_c.col(l).head(s.pushed()).setZero();
+        w.kv[static_cast<std::size_t>(k)].col(l).setZero();
+        continue;
+      }
       auto qv = w.q.head(nxt);
       s.r.setZero();
       qv.setZero();
-      s.d.head(ng).setZero();
-      if (k == K) {
-        w.hK = qK.G.row(l).transpose();
-        qv += w.hK;
-      } else {
+      s.d.head(own).setZero();
+      if (k == j) {
+        qv.head(nx) = q.G.row(i).head(nx).transpose();
+        qv.tail(np) = q.G.row(i).tail(np).transpose();
+      }
+      if (k < K) {
         auto v = w.v.head(nxt1);
         v = w.pv_n.col(l).head(nxt1);
         pull_back(q, v, nx1, nx, np, s.r, qv);
-        auto dg = s.d.segment(ng, ngam);
+        auto dg = s.d.segment(own, ngam);
         dg = w.dt_n.col(l).head(ngam);
       }
       s.rhs();
@@ -641,7 +772,7 @@ void RiccatiSolver::border_sweeps(const StageQp& qp) {
     std::swap(w.pv_n, w.pv_c);
     std::swap(w.dt_n, w.dt_c);
   }
-  // Stage 0's x~_0, then forward: the states.
+  // Stage 0's x~_0, then forward: the states, and S's rows at each border row's stage.
   Step& s0 = st_.back();
   Step& first = st_[0];
   for (int l = 0; l < lanes; ++l) {
@@ -650,12 +781,27 @@ void RiccatiSolver::border_sweeps(const StageQp& qp) {
     s0.rhs();
     w.xt.col(l).head(first.nx) = s0.kv;
   }
+  auto S_rows = [&](int k) {
+    if (nb_[static_cast<std::size_t>(k)] == 0) return;
+    const QpStage& q = qp[k];
+    const int nx = dims_[static_cast<std::size_t>(k)].nx;
+    for (int a = 0; a < lanes; ++a) {
+      const auto [j, i] = lane_[static_cast<std::size_t>(a)];
+      if (j != k) continue;
+      for (int l = 0; l < lanes; ++l) {
+        double v = q.G.row(i).head(nx).dot(w.xt.col(l).head(nx));
+        if (np > 0) v += q.G.row(i).tail(np).dot(w.xt.col(l).segment(nx, np));
+        w.SK(a, l) = v;
+      }
+    }
+  };
   for (int k = 0; k < K; ++k) {
     Step& s = st_[static_cast<std::size_t>(k)];
     Step& n = st_[static_cast<std::size_t>(k) + 1];
     const QpStage& q = qp[k];
     const int nx = dims_[static_cast<std::size_t>(k)].nx;
     const int nx1 = dims_[static_cast<std::size_t>(k) + 1].nx;
+    S_rows(k);
     for (int l = 0; l < lanes; ++l) {
       s.xt = w.xt.col(l).head(s.nx);
       s.u = w.kv[static_cast<std::size_t>(k)].col(l);
@@ -666,14 +812,10 @@ void RiccatiSolver::border_sweeps(const StageQp& qp) {
       w.xt.col(l).head(n.nx) = n.xt;
     }
   }
-  const int nxK = dims_.back().nx;
-  for (int l = 0; l < lanes; ++l) {
-    w.WK.col(l).head(nxK) = w.xt.col(l).head(nxK);
-    w.WK.col(l).tail(np) = w.xt.col(l).segment(nxK, np);
-  }
+  S_rows(K);
 }
 
-void RiccatiSolver::sweep(const StageQp& qp, bool push_K, QpSolution& out, bool states_only) {
+void RiccatiSolver::sweep(const StageQp& qp, bool push, QpSolution& out, bool states_only) {
   Work& w = *w_;
   const int np = np_;
   const int K = static_cast<int>(dims_.size()) - 1;
@@ -683,12 +825,20 @@ void RiccatiSolver::sweep(const StageQp& qp, bool push_K, QpSolution& out, bool 
     const StageDims& d = dims_[static_cast<std::size_t>(k)];
     const QpStage& q = qp[k];
     const int nx = d.nx, nu = d.nu, ng = d.ng, nxt = nx + np;
+    const int nbk = border_ > 0 ? nb_[static_cast<std::size_t>(k)] : 0;
+    const int own = ng - nbk;
     auto qv = w.q.head(nxt);
     s.r = q.h.segment(nx, nu);
     qv.head(nx) = q.h.head(nx);
     qv.tail(np) = q.h.tail(np);
-    s.d.head(ng) = q.g;
-    if (push_K && k == K) qv += w.hK;  // stage K has no controls: h_K is [x_K; p]
+    if (nbk == 0) {
+      s.d.head(ng) = q.g;
+    } else {
+      const std::vector<char>& mask = bmask_[static_cast<std::size_t>(k)];
+      for (int r = 0, j = 0; r < ng; ++r)
+        if (!mask[static_cast<std::size_t>(r)]) s.d(j++) = q.g(r);
+    }
+    if (push && nbk > 0) qv += s.hb;  // the border rows have no control part
     if (k < K) {
       const Step& n = st_[static_cast<std::size_t>(k) + 1];
       const int nx1 = dims_[static_cast<std::size_t>(k) + 1].nx, nxt1 = nx1 + np;
@@ -697,7 +847,7 @@ void RiccatiSolver::sweep(const StageQp& qp, bool push_K, QpSolution& out, bool 
       v.noalias() += n.P.leftCols(nx1) * q.b;
       pull_back(q, v, nx1, nx, np, s.r, qv);
       const int ngam = n.pushed();
-      auto dg = s.d.segment(ng, ngam);
+      auto dg = s.d.segment(own, ngam);
       dg = n.gamma_rhs();
       dg.noalias() += n.gamma_rows().leftCols(nx1) * q.b;
     }
@@ -722,6 +872,8 @@ void RiccatiSolver::sweep(const StageQp& qp, bool push_K, QpSolution& out, bool 
     const StageDims& d = dims_[static_cast<std::size_t>(k)];
     const QpStage& q = qp[k];
     const int nx = d.nx, ng = d.ng;
+    const int nbk = border_ > 0 ? nb_[static_cast<std::size_t>(k)] : 0;
+    const int own = ng - nbk;
     s.u = s.kv;
     s.u.noalias() += s.K * s.xt;
     const auto i = static_cast<std::size_t>(k);
@@ -729,7 +881,13 @@ void RiccatiSolver::sweep(const StageQp& qp, bool push_K, QpSolution& out, bool 
     if (!states_only) {
       s.multipliers(s.u, s.xt, s.eta.head(s.pushed()));
       out.u[i] = s.u;
-      out.nu[i] = s.mu.head(ng);
+      if (nbk == 0) {
+        out.nu[i] = s.mu.head(ng);
+      } else {  // the border rows' multipliers are solve()'s
+        const std::vector<char>& mask = bmask_[i];
+        for (int r = 0, j = 0; r < ng; ++r)
+          if (!mask[static_cast<std::size_t>(r)]) out.nu[i](r) = s.mu(j++);
+      }
     }
     if (k < K) {
       Step& n = st_[i + 1];
@@ -739,7 +897,7 @@ void RiccatiSolver::sweep(const StageQp& qp, bool push_K, QpSolution& out, bool 
       x1 = q.b;
       push_forward(q, s.xt, s.u, nx, np, x1, n.xt);
       if (states_only) continue;
-      n.eta.head(ngam) = s.mu.segment(ng, ngam);
+      n.eta.head(ngam) = s.mu.segment(own, ngam);
       auto v = w.v.head(nxt1);  // lambda~_k = P_{k+1} x~_{k+1} + p_{k+1} + Γ_{k+1}' eta_{k+1}
       v = n.pv;
       v.noalias() += n.P * n.xt;

@@ -54,7 +54,9 @@ class AddElapsed {
 std::unique_ptr<stageqp::KktSolver> Method::make_kkt(const stageqp::StageQp& shape) const {
   if (o_.kkt_solver == "riccati")
     return std::make_unique<stageqp::RiccatiSolver>(
-        shape, stageqp::RiccatiOptions{.rank_tol = o_.rank_tol, .border_last_rows = border_rows_});
+        shape, stageqp::RiccatiOptions{.rank_tol = o_.rank_tol,
+                                       .border_last_rows = border_rows_,
+                                       .weak_row_tol = o_.weak_row_tol});
   return std::make_unique<stageqp::DenseKktSolver>(shape);  // its own tolerances
 }
 
@@ -599,7 +601,11 @@ stageqp::FactorInfo Method::factor_system() {
   sys(shape_).solves = 0;
   const AddElapsed timer(kkt_factor_time_);
   ++n_factorizations_;
-  return kkt_->factor(*qp_);
+  const stageqp::FactorInfo info = kkt_->factor(*qp_);
+  if (o_.weak_row_tol > 0)
+    if (const auto* ric = dynamic_cast<const stageqp::RiccatiSolver*>(kkt_))
+      max_weak_rows_ = std::max(max_weak_rows_, ric->weak_border_rows());
+  return info;
 }
 
 // The Newton system's factorization: the inertia decided on the hard rows (Ipopt's correction);
@@ -1303,6 +1309,9 @@ nlp::Result Method::finish(const std::string& status, bool success, bool accepta
                     iter_ > 0 ? 1e3 * (kkt_factor_time_ + kkt_solve_time_) / iter_ : 0.0);
       notes += line;
     }
+    if (o_.weak_row_tol > 0)
+      notes += "Weak state rows kept as a border (weak_row_tol): up to " +
+               std::to_string(max_weak_rows_) + " in a factorization\n";
     if (o_.equality_rows != Settings::Rows::hard) {
       char line[160];
       std::snprintf(line, sizeof line,

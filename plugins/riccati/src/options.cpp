@@ -163,6 +163,11 @@ const nlp::OptionTable& option_table() {
                              "dynamics like other state rows; auto: push when the first "
                              "factorization shows that the stage before eliminates them all, "
                              "border otherwise"),
+          OptionInfo::real("weak_row_tol", 0, 0, 1,
+                           "State rows that the controls of the stage before reach only this "
+                           "weakly (relative to their states; a foot's touch-down) get their "
+                           "multipliers from a Schur complement beside the recursion, like "
+                           "terminal_rows: border (0: none)"),
           OptionInfo::choice("equality_rows", {"hard", "augmented", "auto"},
                              "hard: the stage recursion eliminates them (rank decisions in u); "
                              "augmented: also condensed as penalties 1/augmented_delta, their "
@@ -271,6 +276,7 @@ Settings read_settings(const nlp::OptionMap& o) {
                                                        std::to_string(s.max_refinement_steps) +
                                                        ")");
   s.rank_tol = real(o, "rank_tol");
+  s.weak_row_tol = real(o, "weak_row_tol");
   const std::string terminal = text(o, "terminal_rows");
   s.terminal_rows = terminal == "border" ? Settings::Terminal::border
                     : terminal == "push" ? Settings::Terminal::push

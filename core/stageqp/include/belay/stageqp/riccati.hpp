@@ -27,7 +27,8 @@
 // positive definite when the rows are independent of the dynamics and the other rows. If the
 // recursion without the rows is not positive definite (H may need the rows to be convex) or S is
 // singular, factor() falls back to the recursion with the rows pushed back, and its verdict
-// stands. docs/stageqp.md, "Accuracy with terminal rows".
+// stands. docs/stageqp.md, "Accuracy with terminal rows". RiccatiOptions::weak_row_tol extends the
+// border to weak state rows inside the horizon (docs/stageqp.md, "Weak state rows as a border").
 //
 // After expect_wrong_inertia() the next factor() runs the recursion with the rows pushed back
 // first, and its verdict `not_positive_definite` is final: it is the inertia of the whole
@@ -59,6 +60,15 @@ struct RiccatiOptions {
   double pivot_tol = 1e-12;
   // The last stage's rows as a border (above); false pushes them back like any state rows.
   bool border_last_rows = true;
+  // Weak state rows as a border too (0: none). A row of stage k >= 1 without a control part
+  // whose state part the controls of stage k-1 reach only weakly (their part at most
+  // weak_row_tol times the row's state part after the dynamics) is eliminated, pushed back,
+  // through pivots of order dt^2 (a foot put on the wall at touch-down): such rows get their
+  // multipliers from the Schur complement instead, like the last stage's. Rows that the state
+  // rows of stage k-1 span (a holonomic constraint at every node, a fixed initial state) are not
+  // "new" and stay in the recursion. At most max_weak_rows of them (docs/stageqp.md).
+  double weak_row_tol = 0;
+  int max_weak_rows = 32;
 };
 
 class RiccatiSolver final : public KktSolver {
@@ -81,7 +91,8 @@ class RiccatiSolver final : public KktSolver {
   // Diagnostics of the last factor(), for logs and tests.
   int control_rank(int k) const;  // controls of stage k fixed by its rows (rho_k)
   int pushed_rows(int k) const;   // rows stage k pushes back to stage k-1 (k = 0: onto x~_0)
-  int bordered_rows() const { return border_; }  // the last stage's rows kept as a border
+  int bordered_rows() const { return border_terminal_; }  // the last stage's rows kept as a border
+  int weak_border_rows() const { return border_ - border_terminal_; }  // weak rows bordered
 
  private:
   struct Step;
@@ -89,12 +100,15 @@ class RiccatiSolver final : public KktSolver {
   FactorInfo fail(Inertia what, int k, const char* why);
   // The backward factorization; with `border` the last stage's rows are left out.
   FactorInfo recursion(const StageQp& qp, bool border);
-  // One backward and forward pass with the last factorization; with `push_K`, w.hK is added to
-  // the last stage's gradient h_K. With `states_only` the forward pass computes the states alone
-  // and writes only out.x and out.p (the border needs x_K and p from a first sweep).
-  void sweep(const StageQp& qp, bool push_K, QpSolution& out, bool states_only = false);
-  // The border's homogeneous solutions dw_K/dnu (into the work's WK), all rows in one pass.
+  // One backward and forward pass with the last factorization; with `push`, each border stage's
+  // hb (the border rows' C nu) is added to its gradient. With `states_only` the forward pass
+  // computes the states alone and writes only out.x and out.p (the border needs them from a
+  // first sweep).
+  void sweep(const StageQp& qp, bool push, QpSolution& out, bool states_only = false);
+  // The border's homogeneous solutions, all lanes in one pass, and S (into the work's SK).
   void border_sweeps(const StageQp& qp);
+  // Which rows are a border for this factorization (lane_, bmask_, nb_); returns their number.
+  int select_border(const StageQp& qp);
 
   RiccatiOptions opt_;
   std::vector<StageDims> dims_;
@@ -102,8 +116,14 @@ class RiccatiSolver final : public KktSolver {
   std::vector<Step> st_;     // one per stage, then the stage-0 problem on x~_0
   std::unique_ptr<Work> w_;  // temporaries shared by the stages
   bool factored_ = false;
-  bool expect_wrong_ = false;      // expect_wrong_inertia() was called for the next factor()
-  int border_ = 0;                 // rows of the last stage kept as a border by the last factor()
+  bool expect_wrong_ = false;  // expect_wrong_inertia() was called for the next factor()
+  int border_ = 0;           // border rows (lanes) of the last factor(), the last stage's included
+  int border_terminal_ = 0;  // of them, the last stage's rows
+  // The border's lanes: (stage, row of its G); per stage which rows are border rows and how many.
+  std::vector<std::array<int, 2>> lane_;
+  std::vector<std::vector<char>> bmask_;
+  std::vector<int> nb_;
+  int max_lanes_ = 0;
   std::array<char, 160> notes_{};  // the last failure's FactorInfo::notes
 };
 
