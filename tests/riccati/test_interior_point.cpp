@@ -344,6 +344,25 @@ TEST_CASE("riccati solver: a restoration phase at the start, dynamics relaxed or
   }
 }
 
+TEST_CASE("riccati solver: a failed restoration phase says why", "[riccati][resto]") {
+  // max_resto_iter 0: started in the phase, on the cart-pole's infeasible guess, it fails after
+  // its first step, before it could see that step restore feasibility, and there is no
+  // acceptable point to go back to. The status is Ipopt's; the summary names the reason and the
+  // iteration, and the last iterate is still returned.
+  Loaded l = load("benchmarks/problems/cart_pole_n25.yaml");
+  std::string log;
+  riccati::InteriorPoint s(
+      {{"print_level", 5L}, {"start_with_resto", std::string("yes")}, {"max_resto_iter", 0L}});
+  s.set_log_sink([&](std::string_view t) { log += t; });
+  const nlp::Result r = s.solve(l.nlp());
+  INFO(log);
+  CHECK(r.stats.status == "Restoration_Failed");
+  CHECK_FALSE(r.stats.success);
+  CHECK(log.find("The restoration phase failed at iteration ") != std::string::npos);
+  CHECK(log.find("max_resto_iter reached") != std::string::npos);
+  CHECK(r.solution.x.size() == static_cast<std::size_t>(l.nlp().n_var()));
+}
+
 TEST_CASE("riccati solver: the short rappelling jump as Ipopt solves it", "[riccati][rappelling]") {
   // The rope-biped's short jump (11 intervals, free dt, contacts, friction cones): degenerate
   // enough that the two solvers' iterates part after a few dozen iterations (flat directions of

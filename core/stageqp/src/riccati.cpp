@@ -417,10 +417,12 @@ RiccatiSolver::RiccatiSolver(std::vector<StageDims> dims, int np, RiccatiOptions
   w.sc.Wz = MatrixXd::Zero(nvmax, nvmax);
   w.sc.Wx = MatrixXd::Zero(nvmax, mx);
   const StageDims& last = dims_.back();
-  // The border's lanes: the last stage's rows and up to max_weak_rows weak rows.
+  // The border's lanes: the last stage's rows and, if weak_row_tol is on at construction, up to
+  // max_weak_rows weak rows.
   int interior = 0;
   for (int k = 1; k + 1 < n; ++k) interior += dims_[static_cast<std::size_t>(k)].ng;
-  max_lanes_ = last.ng + std::min(std::max(opt_.max_weak_rows, 0), interior);
+  max_lanes_ =
+      last.ng + (opt_.weak_row_tol > 0 ? std::min(std::max(opt_.max_weak_rows, 0), interior) : 0);
   const int L = max_lanes_;
   w.SK = MatrixXd::Zero(L, L);
   w.schur.size(L, 0, 0);

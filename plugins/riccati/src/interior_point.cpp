@@ -1283,6 +1283,7 @@ nlp::Result Method::finish(const std::string& status, bool success, bool accepta
       notes += "rank_tol lowered " + std::to_string(n_rank_refinements_) +
                " times after a KKT residual (now " +
                std::to_string(sys_[0].kkt ? current_rank_tol() : o_.rank_tol) + ")\n";
+    if (!resto_failure_.empty()) notes += "The " + resto_failure_ + "\n";
     if (n_emergency_ > 0)
       notes += "Directions that could not be computed (restoration instead): " +
                std::to_string(n_emergency_) + "\n";

@@ -23,6 +23,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "method.hpp"
 
@@ -139,6 +140,11 @@ Method::Resto Method::restoration() {
     mu_ = orig_mu;
     return r;
   };
+  // A failed phase says why (the summary prints it).
+  auto fail = [&](const std::string& why) {
+    resto_failure_ = "restoration phase failed at iteration " + std::to_string(iter_) + ": " + why;
+    return leave(Resto::failed);
+  };
   {
     const double t0 = theta_r(c_, pp, nn);
     theta_max_ = o_.theta_max_fact * std::max(1.0, t0);
@@ -150,7 +156,7 @@ Method::Resto Method::restoration() {
   VectorXd dx, ds, yplus, dp(nr), dn(nr), dzl, dzu, dvl, dvu, dzp(nr), dzn(nr), jdx(m_), gphis(ms_);
   VectorXd xt, st, gt, ct, pt(nr), nt(nr);
   for (int rit = 0;; ++rit) {
-    if (rit > o_.max_resto_iter) return leave(Resto::failed);
+    if (rit > o_.max_resto_iter) return fail("max_resto_iter reached");
     if (iter_ >= o_.max_iter) return leave(Resto::max_iter);
     // Back to the original problem?
     if (rit > 0) {
@@ -168,7 +174,7 @@ Method::Resto Method::restoration() {
         // the restoration problem's own multipliers belong to another Lagrangian.
         y_.setZero();
         if (o_.constr_mult_reset_threshold > 0) {
-          if (!eval_derivatives()) return leave(Resto::failed);
+          if (!eval_derivatives()) return fail("the derivatives cannot be evaluated");
           least_squares_multipliers(o_.constr_mult_reset_threshold);
         }
         delta_w_last_ = 0;
@@ -177,11 +183,11 @@ Method::Resto Method::restoration() {
     }
     // Derivatives at x (the restoration Lagrangian has no objective term: sigma = 0).
     grad_.resize(n_);
-    if (!p_.eval_grad_f(cs(x_), ms(grad_))) return leave(Resto::failed);
+    if (!p_.eval_grad_f(cs(x_), ms(grad_))) return fail("the gradient cannot be evaluated");
     {
       VectorXd lam = dg_.cwiseProduct(yr);
       if (!s_.eval_jacobians(cs(x_), blocks_) || !s_.eval_hessians(cs(x_), 0.0, cs(lam), blocks_))
-        return leave(Resto::failed);
+        return fail("the stage derivatives cannot be evaluated");
       ++n_stage_jac_;
       ++n_stage_hess_;
     }
@@ -292,7 +298,10 @@ Method::Resto Method::restoration() {
         info = build();
         if (info.inertia == stageqp::Inertia::correct) break;
         delta_w_ *= delta_w_last_ == 0 ? o_.perturb_inc_fact_first : o_.perturb_inc_fact;
-        if (delta_w_ > o_.max_hessian_perturbation) return leave(Resto::failed);
+        if (delta_w_ > o_.max_hessian_perturbation)
+          return fail(
+              "no delta_w up to max_hessian_perturbation gives its Newton system the right "
+              "inertia");
       }
       delta_w_last_ = delta_w_;
     }
@@ -315,7 +324,7 @@ Method::Resto Method::restoration() {
       dn[r] = -yplus[i] / sn[r] + b[r];
       if (const int j = slack_[z(i)]; j >= 0) ds[j] = (yplus[i] - gphis[j]) / sigma_s_[j];
     }
-    if (!dx.allFinite() || !yplus.allFinite()) return leave(Resto::failed);
+    if (!dx.allFinite() || !yplus.allFinite()) return fail("its Newton step is not finite");
     dual_steps(dx, ds, dzl, dzu, dvl, dvu);
     for (int r = 0; r < nr; ++r) {
       dzp[r] = mu / pp[r] - zp[r] - zp[r] / pp[r] * dp[r];
@@ -358,7 +367,9 @@ Method::Resto Method::restoration() {
         if (acc != Accept::no) break;
       }
       alpha *= o_.alpha_red_factor;
-      if (alpha < amin) return leave(Resto::failed);
+      if (alpha < amin)
+        return fail("its line search found no acceptable step above alpha_min (" +
+                    std::to_string(amin) + ") after " + std::to_string(ls_trials_) + " trials");
     }
     if (acc == Accept::h_type) add_to_filter(theta_cur_, phi_cur_);
     alpha_char_ = acc == Accept::f_type ? 'f' : 'h';

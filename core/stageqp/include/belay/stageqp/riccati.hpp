@@ -66,7 +66,9 @@ struct RiccatiOptions {
   // through pivots of order dt^2 (a foot put on the wall at touch-down): such rows get their
   // multipliers from the Schur complement instead, like the last stage's. Rows that the state
   // rows of stage k-1 span (a holonomic constraint at every node, a fixed initial state) are not
-  // "new" and stay in the recursion. At most max_weak_rows of them (docs/stageqp.md).
+  // "new" and stay in the recursion. At most max_weak_rows of them (docs/stageqp.md). Their
+  // buffers are sized in the constructor: with weak_row_tol 0 there, set_options() cannot turn
+  // them on later (no weak rows are then selected).
   double weak_row_tol = 0;
   int max_weak_rows = 32;
 };
