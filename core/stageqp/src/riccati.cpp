@@ -38,6 +38,20 @@ void pull_back(const QpStage& q, const V& v, int nx1, int nx, int np, R& r, Qv& 
   qv.tail(np) += v.tail(np);
 }
 
+// A border row (row i of the stage's G, without a control part) on x~ = [x; p]: its value at
+// (x, p), and v += a times its x~ part (the border's G' nu, or a lane's unit right-hand side).
+template <class X, class Pv>
+double row_on_xt(const QpStage& q, int i, int nx, int np, const X& x, const Pv& p) {
+  double v = q.G.row(i).head(nx).dot(x);
+  if (np > 0) v += q.G.row(i).tail(np).dot(p);
+  return v;
+}
+template <class V>
+void add_row_xt(const QpStage& q, int i, int nx, int np, double a, V& v) {
+  v.head(nx) += a * q.G.row(i).head(nx).transpose();
+  if (np > 0) v.tail(np) += a * q.G.row(i).tail(np).transpose();
+}
+
 // The forward sweeps' step: x1 (holding b, or zero) += A x + B u + P p; p carried along.
 template <class X1, class Xt, class U, class Xt1>
 void push_forward(const QpStage& q, const Xt& xt, const U& u, int nx, int np, X1& x1, Xt1& xt1) {
@@ -700,8 +714,7 @@ void RiccatiSolver::solve(const StageQp& qp, QpSolution& out) {
     const auto [k, i] = lane_[static_cast<std::size_t>(l)];
     const QpStage& q = qp[k];
     const int nx = dims_[static_cast<std::size_t>(k)].nx;
-    nu(l) = q.g(i) + q.G.row(i).head(nx).dot(out.x[static_cast<std::size_t>(k)]);
-    if (np > 0) nu(l) += q.G.row(i).tail(np).dot(out.p);
+    nu(l) = q.g(i) + row_on_xt(q, i, nx, np, out.x[static_cast<std::size_t>(k)], out.p);
   }
   const auto L = w.schur.C.topLeftCorner(border_, border_).triangularView<Lower>();
   L.solveInPlace(nu);
@@ -712,9 +725,7 @@ void RiccatiSolver::solve(const StageQp& qp, QpSolution& out) {
     const auto [k, i] = lane_[static_cast<std::size_t>(l)];
     const QpStage& q = qp[k];
     const int nx = dims_[static_cast<std::size_t>(k)].nx;
-    Step& s = st_[static_cast<std::size_t>(k)];
-    s.hb.head(nx) += nu(l) * q.G.row(i).head(nx).transpose();
-    if (np > 0) s.hb.tail(np) += nu(l) * q.G.row(i).tail(np).transpose();
+    add_row_xt(q, i, nx, np, nu(l), st_[static_cast<std::size_t>(k)].hb);
   }
   sweep(qp, true, out);
   for (int l = 0; l < border_; ++l) {
@@ -754,10 +765,7 @@ void RiccatiSolver::border_sweeps(const StageQp& qp) {
       s.r.setZero();
       qv.setZero();
       s.d.head(own).setZero();
-      if (k == j) {
-        qv.head(nx) = q.G.row(i).head(nx).transpose();
-        qv.tail(np) = q.G.row(i).tail(np).transpose();
-      }
+      if (k == j) add_row_xt(q, i, nx, np, 1.0, qv);
       if (k < K) {
         auto v = w.v.head(nxt1);
         v = w.pv_n.col(l).head(nxt1);
@@ -790,11 +798,8 @@ void RiccatiSolver::border_sweeps(const StageQp& qp) {
     for (int a = 0; a < lanes; ++a) {
       const auto [j, i] = lane_[static_cast<std::size_t>(a)];
       if (j != k) continue;
-      for (int l = 0; l < lanes; ++l) {
-        double v = q.G.row(i).head(nx).dot(w.xt.col(l).head(nx));
-        if (np > 0) v += q.G.row(i).tail(np).dot(w.xt.col(l).segment(nx, np));
-        w.SK(a, l) = v;
-      }
+      for (int l = 0; l < lanes; ++l)
+        w.SK(a, l) = row_on_xt(q, i, nx, np, w.xt.col(l).head(nx), w.xt.col(l).segment(nx, np));
     }
   };
   for (int k = 0; k < K; ++k) {
