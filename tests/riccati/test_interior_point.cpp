@@ -344,6 +344,42 @@ TEST_CASE("riccati solver: a restoration phase at the start, dynamics relaxed or
   }
 }
 
+TEST_CASE("riccati solver: a failing restoration line search resets p and n (second level)",
+          "[riccati][resto]") {
+  // Filter margins of 0.5 (Ipopt's 1e-5 and 1e-8) make the phase's line search fail on the
+  // brachistochrone started in restoration, at its 33rd iteration in every build measured. Ipopt's
+  // answer there (RestoRestorationPhase) is to keep x, s and the multipliers and reset p and n to
+  // their closed form at the current residuals; from there the solve reaches Ipopt's optimum.
+  // With resto_second_level no, the same point ends the phase: Restoration_Failed, saying why.
+  Loaded l = load("benchmarks/problems/brachistochrone.yaml");
+  const nlp::Result ip = solve_ipopt(l.nlp());
+  REQUIRE(ip.stats.success);
+  for (const std::string second : {"yes", "no"}) {
+    INFO("resto_second_level " << second);
+    std::string log;
+    riccati::InteriorPoint s({{"print_level", 5L},
+                              {"start_with_resto", std::string("yes")},
+                              {"gamma_theta", 0.5},
+                              {"gamma_phi", 0.5},
+                              {"resto_second_level", second}});
+    s.set_log_sink([&](std::string_view t) { log += t; });
+    const nlp::Result r = s.solve(l.nlp());
+    INFO(log);
+    if (second == "yes") {
+      CHECK(r.stats.status == "Solve_Succeeded");
+      CHECK(std::abs(r.stats.objective - ip.stats.objective) <=
+            1e-6 * std::abs(ip.stats.objective));
+      CHECK(log.find("Restoration line searches that failed and reset p and n") !=
+            std::string::npos);
+    } else {
+      CHECK(r.stats.status == "Restoration_Failed");
+      CHECK(log.find("its line search found no acceptable step above alpha_min") !=
+            std::string::npos);
+      CHECK(log.find("reset p and n") == std::string::npos);
+    }
+  }
+}
+
 TEST_CASE("riccati solver: a failed restoration phase says why", "[riccati][resto]") {
   // max_resto_iter 0: started in the phase, on the cart-pole's infeasible guess, it fails after
   // its first step, before it could see that step restore feasibility, and there is no

@@ -1284,6 +1284,9 @@ nlp::Result Method::finish(const std::string& status, bool success, bool accepta
                " times after a KKT residual (now " +
                std::to_string(sys_[0].kkt ? current_rank_tol() : o_.rank_tol) + ")\n";
     if (!resto_failure_.empty()) notes += "The " + resto_failure_ + "\n";
+    if (n_resto_resets_ > 0)
+      notes += "Restoration line searches that failed and reset p and n (second level, 'R'): " +
+               std::to_string(n_resto_resets_) + "\n";
     if (n_emergency_ > 0)
       notes += "Directions that could not be computed (restoration instead): " +
                std::to_string(n_emergency_) + "\n";

@@ -260,9 +260,11 @@ class Method {
   int rank_futile_ = 0;         // finer rank_tol trials in a row that did not help
   int n_solves_ = 0, n_inaccurate_solves_ = 0;  // Newton solves; those left above 1e-8
   double worst_residual_ = 0;                   // their largest relative residual
-  int n_emergency_ = 0;        // directions that could not be computed (restoration instead)
-  int max_weak_rows_ = 0;      // weak_row_tol: the most weak rows bordered in one factorization
-  std::string resto_failure_;  // why the last failed restoration phase failed (the summary)
+  int n_emergency_ = 0;            // directions that could not be computed (restoration instead)
+  int max_weak_rows_ = 0;          // weak_row_tol: the most weak rows bordered in one factorization
+  std::string resto_failure_;      // why the last failed restoration phase failed (the summary)
+  int n_resto_resets_ = 0;         // second-level restorations: p and n reset (the summary)
+  bool resto_reset_last_ = false;  // the phase's last iteration was such a reset
 };
 
 }  // namespace belay::riccati::detail

@@ -126,6 +126,10 @@ const nlp::OptionTable& option_table() {
           OptionInfo::choice("resto_relax_dynamics", {"yes", "no"},
                              "yes: the restoration phase relaxes the dynamics rows too, as Ipopt "
                              "relaxes every row; no: it keeps them exact"),
+          OptionInfo::choice("resto_second_level", {"yes", "no"},
+                             "yes: where the restoration phase's line search fails, p and n "
+                             "are reset at the current point as in Ipopt's second-level "
+                             "restoration; no: the phase fails there"),
           // Linear algebra and output.
           OptionInfo::choice("kkt_solver", {"riccati", "dense"},
                              "riccati: the stage recursion; dense: the whole KKT matrix, "
@@ -262,6 +266,7 @@ Settings read_settings(const nlp::OptionMap& o) {
   s.max_resto_iter = integer(o, "max_resto_iter");
   s.resto_relax_dynamics = text(o, "resto_relax_dynamics") == "yes";
   s.start_with_resto = text(o, "start_with_resto") == "yes";
+  s.resto_second_level = text(o, "resto_second_level") == "yes";
   s.constr_mult_reset_threshold = real(o, "constr_mult_reset_threshold");
   s.bound_mult_reset_threshold = real(o, "bound_mult_reset_threshold");
   s.kkt_solver = text(o, "kkt_solver");

@@ -77,6 +77,7 @@ void Method::bound_multipliers_after(const VectorXd& x0, const VectorXd& s0, con
 
 Method::Resto Method::restoration() {
   const double rho = o_.resto_penalty_parameter;
+  resto_reset_last_ = false;
   shortened_ = 0;
   in_watchdog_ = false;
   const double theta_ref = theta(c_);
@@ -308,7 +309,12 @@ Method::Resto Method::restoration() {
     for (int i = 0; i < m_; ++i)
       if (pos[z(i)] < 0) rhs[i] = c_[i];  // the exact rows
     map_->assemble_vectors(blocks_, cs(qp_grad_), cs(row_shift_), cs(dg_), cs(rhs), shape, *qp_);
-    solve_refined();
+    const double res = solve_refined();
+    if (o_.print_level >= 9) {
+      char buf[96];
+      std::snprintf(buf, sizeof buf, "  solve: relative KKT residual %.2e after refinement\n", res);
+      say(buf);
+    }
     dx.resize(n_);
     yplus = yr;
     fixed_mult_.assign(z(n_), 0.0);
@@ -367,10 +373,29 @@ Method::Resto Method::restoration() {
         if (acc != Accept::no) break;
       }
       alpha *= o_.alpha_red_factor;
-      if (alpha < amin)
-        return fail("its line search found no acceptable step above alpha_min (" +
-                    std::to_string(amin) + ") after " + std::to_string(ls_trials_) + " trials");
+      if (alpha < amin) break;
     }
+    if (acc == Accept::no) {
+      const std::string why = "its line search found no acceptable step above alpha_min (" +
+                              std::to_string(amin) + ") after " + std::to_string(ls_trials_) +
+                              " trials";
+      // Ipopt's second-level restoration (RestoRestorationPhase): x, s and every multiplier
+      // stay, p and n take their closed form at the current residuals, which makes the relaxed
+      // rows exactly feasible for the phase; the point that failed enters the phase's filter.
+      // Twice in a row from the same x it would repeat itself, and a point already feasible for
+      // the phase has nothing to reset: the phase fails then.
+      if (!o_.resto_second_level || resto_reset_last_ ||
+          theta_cur_ <= 1e-2 * std::max(o_.tol, 1e-8))
+        return fail(why + (resto_reset_last_ ? ", right after a reset of p and n" : ""));
+      add_to_filter(theta_cur_, phi_cur_);
+      for (int r = 0; r < nr; ++r) initial_pn(c_[rows[z(r)]], mu, rho, pp[r], nn[r]);
+      resto_reset_last_ = true;
+      ++n_resto_resets_;
+      alpha_char_ = 'R';
+      ++iter_;
+      continue;
+    }
+    resto_reset_last_ = false;
     if (acc == Accept::h_type) add_to_filter(theta_cur_, phi_cur_);
     alpha_char_ = acc == Accept::f_type ? 'f' : 'h';
     y_ = yr;  // accept_step moves y_ towards yplus
