@@ -3,3 +3,5 @@
 # table; `bench_stageqp --quick` for a short run. Measures only, asserts no timings.
 add_executable(bench_stageqp bench_stageqp.cpp)
 target_link_libraries(bench_stageqp PRIVATE belay::stageqp belay_warnings)
+# small_gemm.hpp (stageqp's internal products): the table says which the run used.
+target_include_directories(bench_stageqp PRIVATE ${PROJECT_SOURCE_DIR}/core/stageqp/src)

@@ -5,6 +5,7 @@
 // Random data, seeded: H positive definite, A = I + a small skew part.
 //   jump   K = 100, nx = 33, nu = 27, 12 hard rows a stage of which 3 are state rows (no rank
 //          in u, pushed back; not at stage 0), the initial state fixed, 3 rows on x_K; np = 0.
+//          ng = 21: the jump's own row counts, 18 rows with rank in u (most controls fixed).
 //   chain  B4's hanging chain with n masses: nx = 6n + 3, nu = 3, K = 100 (the yaml's
 //          intervals), the initial state fixed and 3 terminal rows (the end mass); n = 1..32.
 //   cart   B1's cart-pole: nx = 4, nu = 1, K = N = 25..3200, initial and final state fixed.
@@ -19,6 +20,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <ctime>
 #include <functional>
@@ -29,6 +31,7 @@
 #include "belay/stageqp/dense.hpp"
 #include "belay/stageqp/riccati.hpp"
 #include "cart_dt.hpp"
+#include "small_gemm.hpp"
 
 namespace {
 
@@ -93,14 +96,14 @@ double factor_flops(const StageQp& qp, const RiccatiSolver& r) {
     const double g1 = k < K ? r.pushed_rows(k + 1) : 0;
     const double ng = k == K && r.bordered_rows() > 0 ? 0 : qp.dims(k).ng;
     const double rows = ng + g1, rho = r.control_rank(k), nz = m - rho;
-    // P A~, P B~, R, S, and Q's lower triangle
-    f += 2 * n1 * n1 * (n + m) + 2 * m * n1 * (m + n) + n * n1 * n;
+    // P [B~ A~], then R, S and Q (a whole product since 2026-12-24)
+    f += 2 * n1 * n1 * (n + m) + 2 * m * n1 * (m + n) + 2 * n * n1 * n;
     f += 2 * g1 * n1 * (m + n);     // pushed rows
     f += 2 * rows * (m + n) * rho;  // LU
     if (rho > 0)
       f += rho * rho * (nz + n) + 2 * m * m * nz + 2 * nz * m * nz + 2 * m * m * n +
-           2 * nz * m * n + 2 * m * nz * n + 4 * n * m * n;
-    f += nz * nz * nz / 3 + 2 * nz * nz * n + nz * n * n;  // Cholesky, C^-1 T, C^-T, T'T
+           2 * nz * m * n + 2 * m * nz * n + 2 * n * m * n;  // P's Y terms: one product
+    f += nz * nz * nz / 3 + 2 * nz * nz * n + nz * n * n;    // Cholesky, C^-1 T, C^-T, T'T
     if (rho == 0) f += 2 * m * nz * n;
   }
   return f;
@@ -247,6 +250,17 @@ int main(int argc, char** argv) {
     rows.push_back(
         {"jump K=100 nx=33 nu=27 ng=12", [=] { return make_qp(d, 0, true, srows, 1); }, false});
   }
+  {
+    // The jump's row counts: 18 rows with rank in u (most of the 27 controls fixed, as the
+    // stance and flight rows fix the forces) and 3 state rows (the anchor) a stage.
+    const int K = 100, nx = 33, nu = 27;
+    auto d = uniform(K, nx, nu, 21, 3);
+    d[0].ng = nx + 21;
+    std::vector<int> srows(static_cast<std::size_t>(K) + 1, 3);
+    srows[0] = 0;
+    rows.push_back(
+        {"jump K=100 nx=33 nu=27 ng=21", [=] { return make_qp(d, 0, true, srows, 4); }, false});
+  }
   for (int n : {1, 2, 4, 8, 16, 32}) {
     if (quick && n > 8) break;
     const int K = 100, nx = 6 * n + 3;
@@ -270,6 +284,11 @@ int main(int argc, char** argv) {
     if (quick && N > 400) break;
     rows.push_back({"cart-dt N=" + std::to_string(N), [=] { return make_cart_dt(N, 4); }, N <= 50});
   }
+  // Which products the recursion uses (core/stageqp/src/small_gemm.hpp).
+  std::printf("products: %s\n\n",
+              belay::stageqp::detail::gemm_uses_libxsmm()
+                  ? "kernels from libxsmm's generator (BELAY_SMALL_GEMM=eigen: Eigen's)"
+                  : "Eigen's");
   std::printf(
       "| shape | n | m | factor ms | factor Mflop/s | solve ms | solve Mflop/s | rel. residual | "
       "rel. residual, last rows pushed back | dense factor+solve ms |\n"

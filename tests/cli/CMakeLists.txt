@@ -364,23 +364,27 @@ belay_cli_test(solve-threads-range 2
   MATCH "--threads")
 
 # The riccati solver at a tolerance it cannot reach (the chain, tol 1e-15): its line search
-# fails at round-off level. With Ipopt's soft restoration phase on, a soft step ('s') is tried
-# there; at round-off level whether it lowers the primal-dual error by Ipopt's factor 0.9999 is
-# chance (a change of rounding in the recursion turned it from yes to no), so the first run
-# takes a factor of 10, which accepts any step that does not multiply the error by ten: the
-# soft step is then taken, whatever the rounding. Without it, the line search's failure at an
-# acceptable point ends the solve there instead of starting a restoration phase. The chain's
-# end-point rows stay a border (terminal_rows auto would push them back).
+# fails at round-off level. When is chance: with acceptable_iter 15 the solve may end at the
+# acceptable level before it happens (a change of rounding, libxsmm's kernels, made it so), so
+# acceptable_iter is out of reach and the round-off iterations go on until a line search fails.
+# With Ipopt's soft restoration phase on, a soft step ('s') is tried there; whether it lowers the
+# primal-dual error by Ipopt's factor 0.9999 is chance too, so the first run takes a factor of
+# 10, which accepts any step that does not multiply the error by ten: the soft step is then
+# taken, whatever the rounding. Without it, the line search's failure at an acceptable point
+# ends the solve there instead of starting a restoration phase. The chain's end-point rows stay
+# a border (terminal_rows auto would push them back).
 belay_cli_test(riccati-soft-restoration 0
   ARGS solve ${PROJECT_SOURCE_DIR}/benchmarks/problems/hanging_chain_n4.yaml --set solver.plugin=riccati
        --set solver.options.terminal_rows=border
        --set solver.options.tol=1e-15 --set solver.options.soft_resto_pderror_reduction_factor=10
+       --set solver.options.acceptable_iter=1000 --set solver.options.max_iter=300
        -o ${CMAKE_CURRENT_BINARY_DIR}/riccati-soft-restoration
   MATCH "[0-9]s  1" "Solved_To_Acceptable_Level after [0-9]+ iterations")
 belay_cli_test(riccati-no-soft-restoration 0
   ARGS solve ${PROJECT_SOURCE_DIR}/benchmarks/problems/hanging_chain_n4.yaml --set solver.plugin=riccati
        --set solver.options.terminal_rows=border
-       --set solver.options.tol=1e-15 -o ${CMAKE_CURRENT_BINARY_DIR}/riccati-no-soft-restoration
+       --set solver.options.tol=1e-15 --set solver.options.acceptable_iter=1000
+       --set solver.options.max_iter=300 -o ${CMAKE_CURRENT_BINARY_DIR}/riccati-no-soft-restoration
   MATCH "Restoration phase called at an acceptable point" "Solved_To_Acceptable_Level after [0-9]+ iterations")
 
 # guess.fit_controls (examples/rappelling/options/fit_controls.yaml): the short jump's guessed

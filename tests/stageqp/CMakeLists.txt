@@ -3,6 +3,7 @@ belay_add_test(test_stageqp
     test_stage_qp.cpp
     test_dense.cpp
     test_riccati.cpp
+    test_small_gemm.cpp
   LIBS belay::stageqp)
 # Its own executable: it replaces global operator new and malloc with counting ones. Not in a
 # sanitizer build: AddressSanitizer owns operator new there too, and memory that its own new
@@ -13,6 +14,12 @@ if(NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
     LIBS belay::stageqp)
 endif()
 # make_cart_dt: the cart-pole structure that bench_stageqp measures.
+# small_gemm.hpp: stageqp's internal products, tested on their own.
 if(TARGET test_stageqp)
-  target_include_directories(test_stageqp PRIVATE ${PROJECT_SOURCE_DIR}/benchmarks/stageqp)
+  target_include_directories(test_stageqp PRIVATE ${PROJECT_SOURCE_DIR}/benchmarks/stageqp
+                             ${PROJECT_SOURCE_DIR}/core/stageqp/src)
+  get_target_property(_stageqp_defs belay_stageqp COMPILE_DEFINITIONS)
+  if(_stageqp_defs MATCHES "BELAY_HAVE_LIBXSMM")
+    target_compile_definitions(test_stageqp PRIVATE BELAY_TEST_EXPECT_LIBXSMM)
+  endif()
 endif()

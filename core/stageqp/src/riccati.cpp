@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "shape.hpp"
+#include "small_gemm.hpp"
 
 namespace belay::stageqp {
 
@@ -19,7 +20,11 @@ using Eigen::VectorXd;
 namespace {
 // Per-stage temporaries of factor(), shared by the stages (sized to the largest).
 struct Scratch {
-  MatrixXd M, RZ, Wz, Wx;  // R Y + S (nv x nx), R Z (nv x nz), U1^-1 U2 and U1^-1 X1 / C^-T T
+  // R Y + S (nv x nx), R Z (nv x nz), U1^-1 [U2 X1] (one triangular solve), C^-T T (nz x nx);
+  // Y' (nx x nv) and Z' (nz x nv), for products without a transposed operand (shared, so that
+  // they stay in cache: the stages' own storage is what a factorization streams through).
+  MatrixXd M, RZ, Wx, YT, ZT;
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> W;
 };
 
 // Eigen's matrix triangular solve takes the address of the right-hand side's first coefficient
@@ -246,29 +251,43 @@ struct RiccatiSolver::Step {
       C.topLeftCorner(nv, nv) = R;
       return cholesky(nv, pivot_tol);
     }
-    const auto U1 = E.topLeftCorner(rho, rho).triangularView<Upper>();
-    auto W2 = sc.Wz.topLeftCorner(rho, nzv);
-    W2 = E.block(0, rho, rho, nzv);
-    solve_in_place(U1, W2);
-    auto W1 = sc.Wx.topLeftCorner(rho, nx);
-    W1 = E.block(0, nv, rho, nx);
-    solve_in_place(U1, W1);
+    // W = U1^-1 [U2 X1] ([U2 X1] are E's columns after U1) by back substitution on whole rows,
+    // row-major like E: at these sizes (rho ~ 20, 40 columns) a row operation per entry of U1
+    // is several times faster than Eigen's blocked triangular solve.
+    const int nw = nzv + nx;
+    auto W = sc.W.topLeftCorner(rho, nw);
+    W = E.block(0, rho, rho, nw);
+    for (int i = rho - 1; i >= 0; --i) {
+      auto wi = W.row(i);
+      for (int j = i + 1; j < rho; ++j) wi -= E(i, j) * W.row(j);
+      wi /= E(i, i);
+    }
+    const auto W2 = W.leftCols(nzv);
+    const auto W1 = W.rightCols(nx);
+    auto YT = sc.YT.topLeftCorner(nx, nv);
+    auto ZT = sc.ZT.topLeftCorner(nzv, nv);
     for (int j = 0; j < nv; ++j) {
       const int row = cp[static_cast<std::size_t>(j)];
       // (Y has no columns in the stage-0 problem: a row of an empty matrix offsets its null
       // data pointer, which clang's UBSan reports.)
       if (j < rho) {
         Z.row(row).head(nzv) = -W2.row(j);
-        if (nx > 0) Y.row(row) = -W1.row(j);
+        ZT.col(row).head(nzv) = Z.row(row).head(nzv).transpose();
+        if (nx > 0) {
+          Y.row(row) = -W1.row(j);
+          YT.col(row) = Y.row(row).transpose();
+        }
       } else {
         Z.row(row).head(nzv).setZero();
         Z(row, j - rho) = 1.0;
-        if (nx > 0) Y.row(row).setZero();
+        ZT.col(row).head(nzv).setZero();
+        ZT(j - rho, row) = 1.0;
+        if (nx > 0) Y.row(row).setZero(), YT.col(row).setZero();
       }
     }
     auto RZ = sc.RZ.topLeftCorner(nv, nzv);
-    RZ.noalias() = R * Z.leftCols(nzv);
-    C.topLeftCorner(nzv, nzv).noalias() = Z.leftCols(nzv).transpose() * RZ;
+    detail::gemm(RZ, R, Z.leftCols(nzv), false);
+    detail::gemm(C.topLeftCorner(nzv, nzv), ZT, RZ, false);
     return cholesky(nzv, pivot_tol);
   }
 
@@ -281,8 +300,8 @@ struct RiccatiSolver::Step {
     } else {
       auto M = sc.M.topLeftCorner(nv, nx);
       M = S;
-      M.noalias() += R * Y;
-      Tz.noalias() = Z.leftCols(nzv).transpose() * M;
+      detail::gemm(M, R, Y, true);
+      detail::gemm(Tz, sc.ZT.topLeftCorner(nzv, nv), M, false);
     }
     const auto Cz = C.topLeftCorner(nzv, nzv).triangularView<Lower>();
     solve_in_place(Cz, Tz);
@@ -293,7 +312,8 @@ struct RiccatiSolver::Step {
       K = -tmp;
     } else {
       K = Y;
-      K.noalias() -= Z.leftCols(nzv) * tmp;
+      tmp = -tmp;
+      detail::gemm(K, Z.leftCols(nzv), tmp, true);
     }
   }
 
@@ -366,7 +386,8 @@ struct RiccatiSolver::Step {
 
 // Temporaries of factor() and solve(), sized to the largest stage.
 struct RiccatiSolver::Work {
-  MatrixXd At, Bt, PA, PB, Q;  // A~, B~ (nx~_{k+1} x nx~_k, x nu), P A~, P B~, Q̄
+  // [B~ A~] (nx~_{k+1} x (nu + nx~_k)), its transpose, P [B~ A~], Q̄, and Y'N (P's update).
+  MatrixXd BA, BAT, PBA, Q, X;
   VectorXd q, v;
   Scratch sc;
   // The border (the last stage's rows, weak state rows): S = C' dw/dnu over its lanes, the
@@ -418,17 +439,19 @@ RiccatiSolver::RiccatiSolver(std::vector<StageDims> dims, int np, RiccatiOptions
   const int nxt0 = dims_[0].nx + np_;
   st_.back().size(nxt0, 0, nxt0);
   Work& w = *w_;
-  w.At = MatrixXd::Zero(mx, mx);
-  w.Bt = MatrixXd::Zero(mx, mu);
-  w.PA = MatrixXd::Zero(mx, mx);
-  w.PB = MatrixXd::Zero(mx, mu);
+  w.BA = MatrixXd::Zero(std::max(mx, 1), mu + mx + 1);
+  w.BAT = MatrixXd::Zero(mu + mx + 1, std::max(mx, 1));
+  w.PBA = MatrixXd::Zero(std::max(mx, 1), mu + mx + 1);
+  w.X = MatrixXd::Zero(std::max(mx, 1), std::max(mx, 1));
   w.Q = MatrixXd::Zero(mx, mx);
   w.q = VectorXd::Zero(mx);
   w.v = VectorXd::Zero(mx);
   const int nvmax = std::max(mu, nxt0);
   w.sc.M = MatrixXd::Zero(nvmax, mx);
   w.sc.RZ = MatrixXd::Zero(nvmax, nvmax);
-  w.sc.Wz = MatrixXd::Zero(nvmax, nvmax);
+  w.sc.W = MatrixXd::Zero(nvmax, nvmax + mx);
+  w.sc.YT = MatrixXd::Zero(std::max(mx, 1), nvmax);
+  w.sc.ZT = MatrixXd::Zero(nvmax, nvmax);
   w.sc.Wx = MatrixXd::Zero(nvmax, mx);
   const StageDims& last = dims_.back();
   // The border's lanes: the last stage's rows and, if weak_row_tol is on at construction, up to
@@ -634,27 +657,26 @@ FactorInfo RiccatiSolver::recursion(const StageQp& qp, bool border) {
     if (k < K) {
       const Step& n = st_[static_cast<std::size_t>(k) + 1];
       const int nx1 = dims_[static_cast<std::size_t>(k) + 1].nx, nxt1 = nx1 + np;
-      auto At = w.At.topLeftCorner(nxt1, nxt);
-      auto Bt = w.Bt.topLeftCorner(nxt1, nu);
-      auto PA = w.PA.topLeftCorner(nxt1, nxt);
-      auto PB = w.PB.topLeftCorner(nxt1, nu);
-      At.setZero();
-      At.topLeftCorner(nx1, nx) = q.A;
-      At.topRightCorner(nx1, np) = q.P;
-      At.bottomRightCorner(np, np).setIdentity();
-      Bt.setZero();
-      Bt.topRows(nx1) = q.B;
-      PA.noalias() = n.P * At;
-      PB.noalias() = n.P * Bt;
-      s.R.noalias() += Bt.transpose() * PB;
-      s.S.noalias() += Bt.transpose() * PA;
-      // Only P_k's lower triangle is kept. (Eigen's triangular product takes the address of the
-      // first coefficient even of an empty block: UBSan flags that null reference, so a stage
-      // without states, or before one, skips it.)
-      if (nxt > 0 && nxt1 > 0) Q.triangularView<Lower>() += At.transpose() * PA;
+      // [B~ A~] with A~ = [A P; 0 I], B~ = [B; 0]; R̄ += B~'P B~, S̄ += B~'P A~, Q̄ += A~'P A~ as
+      // products of its transpose (small_gemm takes no transposed operand). Q̄'s upper triangle
+      // is never read (P_k's lower triangle is what is kept).
+      auto BA = w.BA.topLeftCorner(nxt1, nu + nxt);
+      BA.topLeftCorner(nx1, nu) = q.B;
+      BA.block(0, nu, nx1, nx) = q.A;
+      if (np > 0) {
+        BA.block(0, nu + nx, nx1, np) = q.P;
+        BA.bottomRows(np).setZero();
+        BA.bottomRightCorner(np, np).setIdentity();
+      }
+      auto BAT = w.BAT.topLeftCorner(nu + nxt, nxt1);
+      BAT = BA.transpose();
+      auto PBA = w.PBA.topLeftCorner(nxt1, nu + nxt);
+      detail::gemm(PBA, n.P, BA, false);
+      detail::gemm(s.R, BAT.topRows(nu), PBA.leftCols(nu), true);
+      detail::gemm(s.S, BAT.topRows(nu), PBA.rightCols(nxt), true);
+      detail::gemm(Q, BAT.bottomRows(nxt), PBA.rightCols(nxt), true);
       const int ngam = n.pushed();
-      s.E.block(own, 0, ngam, nu).noalias() = n.gamma_rows() * Bt;
-      s.E.block(own, nu, ngam, nxt).noalias() = n.gamma_rows() * At;
+      s.E.block(own, 0, ngam, nu + nxt).noalias() = n.gamma_rows() * BA;
       s.m += ngam;
     }
     s.lu(opt_.rank_tol);
@@ -669,10 +691,15 @@ FactorInfo RiccatiSolver::recursion(const StageQp& qp, bool border) {
                   "the Hessian of the free controls is not positive definite");
     s.gains(w.sc);
     // P_k = Q̄ + Y'M + S̄'Y - T'T (the Y terms vanish when no control is fixed); lower triangle.
+    // With N = (M + S̄)/2 = S̄ + R̄Y/2 the Y terms are X + X' with X = Y'N: one product.
     s.P = Q;
-    if (s.rho > 0) {
-      s.P.noalias() += s.Y.transpose() * w.sc.M.topLeftCorner(s.nv, nxt);
-      s.P.noalias() += s.S.transpose() * s.Y;
+    if (s.rho > 0 && nxt > 0) {
+      auto N = w.sc.M.topLeftCorner(s.nv, nxt);
+      N = 0.5 * (N + s.S);
+      auto X = w.X.topLeftCorner(nxt, nxt);
+      detail::gemm(X, w.sc.YT.topLeftCorner(nxt, s.nv), N, false);
+      for (int j = 0; j < nxt; ++j)
+        for (int i = j; i < nxt; ++i) s.P(i, j) += X(i, j) + X(j, i);
     }
     // (Eigen's rank update divides by its inner size: skip it when every control is fixed.)
     if (s.nz() > 0 && nxt > 0)
