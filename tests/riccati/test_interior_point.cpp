@@ -6,6 +6,7 @@
 #include <belay/plugin.hpp>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstdlib>
 
 #include "belay/ipopt/solver.hpp"
 #include "belay/nlp/stage_structure.hpp"
@@ -397,6 +398,42 @@ TEST_CASE("riccati solver: a failed restoration phase says why", "[riccati][rest
   CHECK(log.find("The restoration phase failed at iteration ") != std::string::npos);
   CHECK(log.find("max_resto_iter reached") != std::string::npos);
   CHECK(r.solution.x.size() == static_cast<std::size_t>(l.nlp().n_var()));
+}
+
+TEST_CASE("riccati solver: Ipopt's filter reset in the same iteration as Ipopt's",
+          "[riccati][rappelling]") {
+  // Ipopt empties its filter when in filter_reset_trigger (5) successive iterations the trial
+  // rejected last was rejected by the filter (FilterLSAcceptor's heuristic). On the short jump
+  // the two solvers' iterates agree to 4-5 digits for about 35 iterations, and both reset the
+  // filter at the same iteration (the 10th). Both logs say where; 12 iterations suffice.
+  Loaded l = load("tests/cli/data/mini_jump_improved.yaml");
+  auto reset_at = [](const std::string& log, const std::string& mark, const std::string& iter_key) {
+    const auto at = log.find(mark);
+    if (at == std::string::npos) return -1;
+    const auto k = log.rfind(iter_key, at);
+    if (k == std::string::npos) return -2;
+    return std::atoi(log.c_str() + k + iter_key.size());
+  };
+  std::string ilog, rlog;
+  ipopt::IpoptSolver ipopt({{"tol", 1e-6}, {"max_iter", 12L}, {"print_level", 7L}});
+  ipopt.set_log_sink([&](std::string_view t) { ilog += t; });
+  ipopt.solve(l.nlp());
+  riccati::InteriorPoint ric({{"tol", 1e-6}, {"max_iter", 12L}, {"print_level", 6L}});
+  ric.set_log_sink([&](std::string_view t) { rlog += t; });
+  ric.solve(l.nlp());
+  const int ipopt_at =
+      reset_at(ilog, "Resetting filter", "Finding Acceptable Trial Point for Iteration ");
+  const int riccati_at = reset_at(rlog, "filter reset in iteration ", "filter reset in iteration ");
+  INFO("Ipopt resets in iteration " << ipopt_at << ", riccati in " << riccati_at);
+  REQUIRE(ipopt_at >= 0);
+  CHECK(riccati_at == ipopt_at);
+  // max_filter_resets 0 turns the heuristic off.
+  std::string off;
+  riccati::InteriorPoint none(
+      {{"tol", 1e-6}, {"max_iter", 12L}, {"print_level", 6L}, {"max_filter_resets", 0L}});
+  none.set_log_sink([&](std::string_view t) { off += t; });
+  none.solve(l.nlp());
+  CHECK(off.find("filter reset") == std::string::npos);
 }
 
 TEST_CASE("riccati solver: the short rappelling jump as Ipopt solves it", "[riccati][rappelling]") {

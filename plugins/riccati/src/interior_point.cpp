@@ -845,13 +845,18 @@ Method::Errors Method::errors(double mu) {
 // ------------------------------------------------------------------------------------------------
 // Filter line search (Wächter & Biegler 2006, §2.3 and A-5)
 
-// Ipopt's rules: a trial point is acceptable to the filter, and then either (switching condition
-// with theta <= theta_min) satisfies Armijo, or decreases theta or phi sufficiently. The filter is
-// augmented unless the step is f-type (switching condition and Armijo both hold).
-Method::Accept Method::acceptable(double theta_t, double phi_t, double alpha) const {
+// Ipopt's rules: a trial point either (switching condition with theta <= theta_min) satisfies
+// Armijo, or decreases theta or phi sufficiently, and then is acceptable to the filter. The filter
+// is augmented unless the step is f-type (switching condition and Armijo both hold).
+//
+// Also Ipopt's filter reset heuristic (FilterLSAcceptor, not in the paper): when in
+// filter_reset_trigger successive iterations the trial rejected last before the accepted one was
+// rejected by the filter, the filter is emptied. On the climb, at an iterate 5 digits from
+// Ipopt's, Ipopt's line search took a step where this one's found none and went to restoration:
+// Ipopt had just reset its filter of 22 entries. Ipopt never counts its resets against
+// max_filter_resets (it only turns the heuristic on or off), nor does this.
+Method::Accept Method::acceptable(double theta_t, double phi_t, double alpha) {
   if (theta_t > theta_max_) return Accept::no;
-  for (const auto& [tf, pf] : filter_)
-    if (theta_t >= tf && phi_t >= pf) return Accept::no;
   const double theta = theta_cur_, phi = phi_cur_, gd = gd_;
   const bool switching =
       gd < 0 && alpha * std::pow(-gd, o_.s_phi) > o_.delta * std::pow(theta, o_.s_theta);
@@ -862,8 +867,35 @@ Method::Accept Method::acceptable(double theta_t, double phi_t, double alpha) co
   else
     ok = compare_le(theta_t, (1 - o_.gamma_theta) * theta, theta) ||
          compare_le(phi_t - phi, -o_.gamma_phi * theta, phi);
-  if (!ok) return Accept::no;
+  if (!ok) {
+    last_reject_filter_ = false;
+    return Accept::no;
+  }
+  for (const auto& [tf, pf] : filter_)
+    if (theta_t >= tf && phi_t >= pf) {
+      last_reject_filter_ = true;
+      return Accept::no;
+    }
+  if (o_.max_filter_resets > 0) {
+    if (!last_reject_filter_) {
+      filter_rejections_ = 0;
+    } else if (++filter_rejections_ >= o_.filter_reset_trigger) {
+      reset_filter();
+      ++n_filter_resets_;
+      if (o_.print_level >= 6)
+        say("  filter reset in iteration " + std::to_string(iter_) + " (the last rejection " +
+            "due to the filter in " + std::to_string(o_.filter_reset_trigger) +
+            " iterations in a row)\n");
+    }
+  }
+  last_reject_filter_ = false;
   return switching && armijo ? Accept::f_type : Accept::h_type;
+}
+
+void Method::reset_filter() {
+  filter_.clear();
+  last_reject_filter_ = false;
+  filter_rejections_ = 0;
 }
 
 // Takes a step whose trial point (xt, st) was evaluated (ft, gt, ct): the multipliers move by
@@ -1129,6 +1161,16 @@ bool Method::backtrack(double alpha_max, double alpha_du, bool skip_first) {
       const double th = this->theta(ct), ph = barrier(ft, xt, st);
       if (std::isfinite(ph) && std::isfinite(th)) {
         const Accept a = acceptable(th, ph, alpha);
+        if (o_.print_level >= 9) {
+          // Ipopt's J_DETAILED line-search trace: the trial's theta and phi against the current.
+          char buf[200];
+          std::snprintf(buf, sizeof buf,
+                        "  trial alpha %.6e: theta %.8e (current %.8e), phi %.10e (current "
+                        "%.10e): %s\n",
+                        alpha, th, theta_cur_, ph, phi_cur_,
+                        a == Accept::no ? "rejected" : "accepted");
+          say(buf);
+        }
         if (a != Accept::no) {
           if (a == Accept::h_type) add_to_filter(theta_cur_, phi_cur_);
           take(alpha, alpha_du, dx_, ds_, yplus_, dzl_, dzu_, dvl_, dvu_);
@@ -1284,6 +1326,11 @@ nlp::Result Method::finish(const std::string& status, bool success, bool accepta
                " times after a KKT residual (now " +
                std::to_string(sys_[0].kkt ? current_rank_tol() : o_.rank_tol) + ")\n";
     if (!resto_failure_.empty()) notes += "The " + resto_failure_ + "\n";
+    if (n_filter_resets_ > 0)
+      notes +=
+          "Filter resets (the last rejection due to the filter in filter_reset_trigger "
+          "iterations in a row): " +
+          std::to_string(n_filter_resets_) + "\n";
     if (n_resto_resets_ > 0)
       notes += "Restoration line searches that failed and reset p and n (second level, 'R'): " +
                std::to_string(n_resto_resets_) + "\n";
@@ -1454,7 +1501,7 @@ nlp::Result Method::run(const nlp::Point* warm) {
       if (next >= mu_) break;
       mu_ = next;
       tau_ = std::max(o_.tau_min, 1 - mu_);
-      filter_.clear();
+      reset_filter();
       e = errors(mu_);
     }
     // Ipopt's start_with_resto: the first iteration is a restoration phase (for tests, and for

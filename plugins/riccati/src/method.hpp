@@ -105,7 +105,9 @@ class Method {
                                    const VectorXd& dvu, double tau) const;
   // ---- line search ----
   enum class Accept { no, f_type, h_type };
-  Accept acceptable(double theta_t, double phi_t, double alpha) const;
+  // Also Ipopt's filter reset heuristic, so not const: every trial check counts.
+  Accept acceptable(double theta_t, double phi_t, double alpha);
+  void reset_filter();  // empty, and the heuristic's count with it (Ipopt's acceptor Reset)
   bool line_search();
   // Ipopt's soft restoration phase (BacktrackingLineSearch::TrySoftRestoStep).
   bool soft_restoration_step(bool& original);
@@ -260,9 +262,15 @@ class Method {
   int rank_futile_ = 0;         // finer rank_tol trials in a row that did not help
   int n_solves_ = 0, n_inaccurate_solves_ = 0;  // Newton solves; those left above 1e-8
   double worst_residual_ = 0;                   // their largest relative residual
-  int n_emergency_ = 0;            // directions that could not be computed (restoration instead)
-  int max_weak_rows_ = 0;          // weak_row_tol: the most weak rows bordered in one factorization
-  std::string resto_failure_;      // why the last failed restoration phase failed (the summary)
+  int n_emergency_ = 0;        // directions that could not be computed (restoration instead)
+  int max_weak_rows_ = 0;      // weak_row_tol: the most weak rows bordered in one factorization
+  std::string resto_failure_;  // why the last failed restoration phase failed (the summary)
+  // Ipopt's filter reset heuristic: whether the last rejected trial was rejected by the filter
+  // (after passing the sufficient-decrease test), the iterations in a row whose accepted trial
+  // followed such a rejection, and the resets (the summary).
+  bool last_reject_filter_ = false;
+  int filter_rejections_ = 0;
+  int n_filter_resets_ = 0;
   int n_resto_resets_ = 0;         // second-level restorations: p and n reset (the summary)
   bool resto_reset_last_ = false;  // the phase's last iteration was such a reset
 };

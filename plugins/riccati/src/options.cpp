@@ -89,6 +89,13 @@ const nlp::OptionTable& option_table() {
           OptionInfo::real("kappa_sigma", 1e10, 1, inf, "Bound multipliers' safeguard factor"),
           OptionInfo::integer("watchdog_shortened_iter_trigger", 10, 0, int_max,
                               "Shortened steps in a row that start the watchdog (0: off)"),
+          OptionInfo::integer("max_filter_resets", 5, 0, int_max,
+                              "0 turns off Ipopt's filter reset heuristic (the filter is cleared "
+                              "when in filter_reset_trigger successive iterations the last "
+                              "rejected trial step was rejected by the filter); like Ipopt's, "
+                              "the resets are not counted against it"),
+          OptionInfo::integer("filter_reset_trigger", 5, 1, int_max,
+                              "Successive iterations that trigger a filter reset"),
           OptionInfo::integer("watchdog_trial_iter_max", 3, 1, int_max,
                               "Watchdog iterations before it backtracks"),
           // Inertia correction.
@@ -251,6 +258,8 @@ Settings read_settings(const nlp::OptionMap& o) {
   s.kappa_sigma = real(o, "kappa_sigma");
   s.watchdog_shortened_iter_trigger = integer(o, "watchdog_shortened_iter_trigger");
   s.watchdog_trial_iter_max = integer(o, "watchdog_trial_iter_max");
+  s.max_filter_resets = integer(o, "max_filter_resets");
+  s.filter_reset_trigger = integer(o, "filter_reset_trigger");
   s.first_hessian_perturbation = real(o, "first_hessian_perturbation");
   s.min_hessian_perturbation = real(o, "min_hessian_perturbation");
   s.max_hessian_perturbation = real(o, "max_hessian_perturbation");

@@ -129,13 +129,20 @@ Method::Resto Method::restoration() {
     return v;
   };
 
-  // The original filter and thresholds are set aside; the phase has its own.
+  // The original filter and thresholds are set aside; the phase has its own (and its own count
+  // for the filter reset heuristic, as Ipopt's restoration phase has its own acceptor).
   std::vector<std::pair<double, double>> original_filter;
   std::swap(original_filter, filter_);
+  const bool orig_last_reject = last_reject_filter_;
+  const int orig_rejections = filter_rejections_;
+  last_reject_filter_ = false;
+  filter_rejections_ = 0;
   const double orig_theta_max = theta_max_, orig_theta_min = theta_min_;
   const double orig_mu = mu_;
   auto leave = [&](Resto r) {
     std::swap(original_filter, filter_);
+    last_reject_filter_ = orig_last_reject;
+    filter_rejections_ = orig_rejections;
     theta_max_ = orig_theta_max;
     theta_min_ = orig_theta_min;
     mu_ = orig_mu;
@@ -243,7 +250,7 @@ Method::Resto Method::restoration() {
                                        std::pow(mu, o_.mu_superlinear_decrease_power)));
       if (next >= mu) break;
       mu = next;
-      filter_.clear();
+      reset_filter();
       compl_mu = 0;
       for (int r = 0; r < nr; ++r)
         compl_mu = std::max({compl_mu, std::abs(pp[r] * zp[r] - mu), std::abs(nn[r] * zn[r] - mu)});

@@ -30,6 +30,7 @@ struct Settings {
   double kappa_soc, alpha_red_factor, alpha_min_frac, theta_max_fact, theta_min_fact, eta_phi,
       delta, s_phi, s_theta, gamma_phi, gamma_theta, kappa_sigma;
   int watchdog_shortened_iter_trigger, watchdog_trial_iter_max;
+  int max_filter_resets, filter_reset_trigger;
   // Inertia correction.
   double first_hessian_perturbation, min_hessian_perturbation, max_hessian_perturbation,
       perturb_inc_fact_first, perturb_inc_fact, perturb_dec_fact, jacobian_regularization_value,
