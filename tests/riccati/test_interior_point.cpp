@@ -381,6 +381,17 @@ TEST_CASE("riccati solver: a failing restoration line search resets p and n (sec
   }
 }
 
+TEST_CASE("riccati solver: pivot_tol reaches the recursion's inertia test", "[riccati]") {
+  // The chain's stages have three controls; a pivot after elimination is below its diagonal
+  // entry, so at pivot_tol 0.999 no Newton system has the right inertia for any delta_w.
+  Loaded l = load("benchmarks/problems/hanging_chain_n4.yaml");
+  riccati::InteriorPoint plain({{"print_level", 0L}});
+  CHECK(plain.solve(l.nlp()).stats.status == "Solve_Succeeded");
+  riccati::InteriorPoint strict({{"print_level", 0L}, {"pivot_tol", 0.999}});
+  const nlp::Result r = strict.solve(l.nlp());
+  CHECK_FALSE(r.stats.success);
+}
+
 TEST_CASE("riccati solver: a failed restoration phase says why", "[riccati][resto]") {
   // max_resto_iter 0: started in the phase, on the cart-pole's infeasible guess, it fails after
   // its first step, before it could see that step restore feasibility, and there is no

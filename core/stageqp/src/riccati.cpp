@@ -93,8 +93,10 @@ struct RiccatiSolver::Step {
   std::vector<int> rp, cp;  // row i of E is row rp[i] of [Du Dx]; column j is v[cp[j]]
   MatrixXd Z, Y, C, T, K;   // nv x nz, nv x nx, nz x nz (lower), nz x nx, nv x nx
   VectorXd r, d, dt, y, w, t, kv, gv, z, mu;  // right-hand-side pieces (nv or mmax)
-  VectorXd rs;       // row scales: row i of [Du Dx] enters the LU divided by its largest entry
-  VectorXd up, own;  // lu()'s row maxima of the remaining control part and of the state part
+  VectorXd rs;         // row scales: row i of [Du Dx] enters the LU divided by its largest entry
+  VectorXd up, own;    // lu()'s row maxima of the remaining control part and of the state part
+  int bad_pivot = -1;  // cholesky(): the pivot that failed,
+  double bad_value = 0, bad_diag = 0;  // its value after elimination and its diagonal entry before
 
   // Stage data (unused by the stage-0 problem): cost-to-go V(x~) = 1/2 x~'P x~ + pv'x~ on the
   // pushed rows Γ x~ + γ = 0 (Γ = the last rows of E's x part, γ = the last entries of dt).
@@ -236,7 +238,10 @@ struct RiccatiSolver::Step {
         C.col(j).segment(j, n - j).noalias() -=
             C.block(j, 0, n - j, j) * C.row(j).head(j).transpose();
       const double djj = C(j, j);
-      if (!(djj > pivot_tol * std::abs(orig)) || !(djj > 0)) return false;
+      if (!(djj > pivot_tol * std::abs(orig)) || !(djj > 0)) {
+        bad_pivot = j, bad_value = djj, bad_diag = orig;  // for the failure's notes
+        return false;
+      }
       const double s = std::sqrt(djj);
       C(j, j) = s;
       C.col(j).segment(j + 1, n - j - 1) /= s;
@@ -686,9 +691,16 @@ FactorInfo RiccatiSolver::recursion(const StageQp& qp, bool border) {
     if (s.pushed() > nxt)
       return fail(Inertia::rank_deficient, k,
                   "more rows without rank in u are pushed back than the stage has states");
-    if (!s.reduce(opt_.pivot_tol, w.sc))
-      return fail(Inertia::not_positive_definite, k,
-                  "the Hessian of the free controls is not positive definite");
+    if (!s.reduce(opt_.pivot_tol, w.sc)) {
+      // How far from positive definite: the failing pivot against its own diagonal entry
+      // (round-off or real negative curvature).
+      char why[120];
+      std::snprintf(why, sizeof why,
+                    "the Hessian of the free controls is not positive definite (pivot %d of %d: "
+                    "%.2e, its diagonal %.2e)",
+                    s.bad_pivot + 1, s.nz(), s.bad_value, s.bad_diag);
+      return fail(Inertia::not_positive_definite, k, why);
+    }
     s.gains(w.sc);
     // P_k = Q̄ + Y'M + S̄'Y - T'T (the Y terms vanish when no control is fixed); lower triangle.
     // With N = (M + S̄)/2 = S̄ + R̄Y/2 the Y terms are X + X' with X = Y'N: one product.

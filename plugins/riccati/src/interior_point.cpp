@@ -55,6 +55,7 @@ std::unique_ptr<stageqp::KktSolver> Method::make_kkt(const stageqp::StageQp& sha
   if (o_.kkt_solver == "riccati")
     return std::make_unique<stageqp::RiccatiSolver>(
         shape, stageqp::RiccatiOptions{.rank_tol = o_.rank_tol,
+                                       .pivot_tol = o_.pivot_tol,
                                        .border_last_rows = border_rows_,
                                        .weak_row_tol = o_.weak_row_tol});
   return std::make_unique<stageqp::DenseKktSolver>(shape);  // its own tolerances

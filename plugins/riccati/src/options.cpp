@@ -147,6 +147,9 @@ const nlp::OptionTable& option_table() {
           // tiny pivot whose gains swamp the cost-to-go.
           OptionInfo::real("rank_tol", 1e-8, 0, 1,
                            "Relative pivot below which a stage row has no rank in the controls"),
+          OptionInfo::real("pivot_tol", 1e-12, 0, 1,
+                           "A reduced Hessian's Cholesky pivot at most this times its own "
+                           "diagonal entry fails the inertia test"),
           // Pushed back, a fixed final state is eliminated through pivots of order dt^j, and
           // the multipliers lose as many digits (B1 at N = 3200 stalls on that).
           // Ipopt's meaning: each solve is refined at least min and at most max times, and
@@ -290,6 +293,7 @@ Settings read_settings(const nlp::OptionMap& o) {
                                                        std::to_string(s.max_refinement_steps) +
                                                        ")");
   s.rank_tol = real(o, "rank_tol");
+  s.pivot_tol = real(o, "pivot_tol");
   s.weak_row_tol = real(o, "weak_row_tol");
   const std::string terminal = text(o, "terminal_rows");
   s.terminal_rows = terminal == "border" ? Settings::Terminal::border
