@@ -336,12 +336,7 @@ void Method::solve_direction(const VectorXd& rhs_c, VectorXd& dx, VectorXd& ds, 
   // A residual left after refinement means the recursion pushed back rows whose small control
   // part mattered (rank_tol too coarse for this problem's scales): factor again with a finer
   // tolerance, kept for the rest of the solve, as long as that gives the right inertia.
-  double res = solve_refined();
-  if (o_.print_level >= 9) {
-    char buf[96];
-    std::snprintf(buf, sizeof buf, "  solve: relative KKT residual %.2e after refinement\n", res);
-    say(buf);
-  }
+  double res = solve_refined_logged();
   // A finer tolerance that did not help three times in a row is not tried again: on the jump
   // nearly every solve leaves a residual above 1e-10 that no rank decision removes, and each
   // futile trial cost two more factorizations.
@@ -483,6 +478,16 @@ void Method::assemble_vectors(const VectorXd& rhs_c) {
 // One solve of the factored stage QP with iterative refinement (as Ipopt refines MUMPS's
 // solves): corrections from the KKT residual while it is above refinement_tol and keeps
 // falling, at least min_refinement_steps and at most max_refinement_steps of them.
+double Method::solve_refined_logged() {
+  const double res = solve_refined();
+  if (o_.print_level >= 9) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "  solve: relative KKT residual %.2e after refinement\n", res);
+    say(buf);
+  }
+  return res;
+}
+
 double Method::solve_refined() {
   const AddElapsed timer(kkt_solve_time_);
   ++n_refined_solves_;
@@ -869,18 +874,18 @@ Method::Accept Method::acceptable(double theta_t, double phi_t, double alpha) {
     ok = compare_le(theta_t, (1 - o_.gamma_theta) * theta, theta) ||
          compare_le(phi_t - phi, -o_.gamma_phi * theta, phi);
   if (!ok) {
-    last_reject_filter_ = false;
+    filter_.last_reject = false;
     return Accept::no;
   }
-  for (const auto& [tf, pf] : filter_)
+  for (const auto& [tf, pf] : filter_.entries)
     if (theta_t >= tf && phi_t >= pf) {
-      last_reject_filter_ = true;
+      filter_.last_reject = true;
       return Accept::no;
     }
   if (o_.max_filter_resets > 0) {
-    if (!last_reject_filter_) {
-      filter_rejections_ = 0;
-    } else if (++filter_rejections_ >= o_.filter_reset_trigger) {
+    if (!filter_.last_reject) {
+      filter_.rejections = 0;
+    } else if (++filter_.rejections >= o_.filter_reset_trigger) {
       reset_filter();
       ++n_filter_resets_;
       if (o_.print_level >= 6)
@@ -889,14 +894,14 @@ Method::Accept Method::acceptable(double theta_t, double phi_t, double alpha) {
             " iterations in a row)\n");
     }
   }
-  last_reject_filter_ = false;
+  filter_.last_reject = false;
   return switching && armijo ? Accept::f_type : Accept::h_type;
 }
 
 void Method::reset_filter() {
-  filter_.clear();
-  last_reject_filter_ = false;
-  filter_rejections_ = 0;
+  filter_.entries.clear();  // (keeping its capacity: no allocation in the iterations)
+  filter_.last_reject = false;
+  filter_.rejections = 0;
 }
 
 // Takes a step whose trial point (xt, st) was evaluated (ft, gt, ct): the multipliers move by
@@ -916,8 +921,8 @@ void Method::take_trial(const VectorXd& xt, const VectorXd& st, double ft, const
 void Method::add_to_filter(double theta, double phi) {
   const double tf = (1 - o_.gamma_theta) * theta, pf = phi - o_.gamma_phi * theta;
   // Entries the new one dominates are dropped.
-  std::erase_if(filter_, [&](const auto& e) { return e.first >= tf && e.second >= pf; });
-  filter_.emplace_back(tf, pf);
+  std::erase_if(filter_.entries, [&](const auto& e) { return e.first >= tf && e.second >= pf; });
+  filter_.entries.emplace_back(tf, pf);
 }
 
 void Method::accept_step(double alpha_pr, double alpha_du, const VectorXd& dx, const VectorXd& ds,
@@ -1079,7 +1084,7 @@ bool Method::line_search() {
     wd_.dzl = dzl_, wd_.dzu = dzu_, wd_.dvl = dvl_, wd_.dvu = dvu_;
     wd_.mu = mu_, wd_.tau = tau_, wd_.theta = theta_cur_, wd_.phi = phi_cur_, wd_.gd = gd_;
     wd_.alpha_max = alpha_max, wd_.alpha_du = alpha_du;
-    wd_.filter = filter_;
+    wd_.filter = filter_.entries;
   }
   if (in_watchdog_) {
     // The trial point is judged against the watchdog's reference point.
@@ -1130,7 +1135,7 @@ bool Method::line_search() {
     theta_cur_ = wd_.theta;
     phi_cur_ = wd_.phi;
     gd_ = wd_.gd;
-    filter_ = wd_.filter;
+    filter_.entries = wd_.filter;
     return backtrack(wd_.alpha_max, wd_.alpha_du, true);
   }
   return backtrack(alpha_max, alpha_du, skip_first);
@@ -1442,7 +1447,7 @@ void Method::size_buffers() {
   for (VectorXd* v : {&wd_.dx, &wd_.dzl, &wd_.dzu}) v->resize(n_);
   wd_.yplus.resize(m_);
   for (VectorXd* v : {&wd_.ds, &wd_.dvl, &wd_.dvu}) v->resize(ms_);
-  filter_.reserve(256);
+  filter_.entries.reserve(256);
   wd_.filter.reserve(256);
 }
 

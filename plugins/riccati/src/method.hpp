@@ -125,8 +125,9 @@ class Method {
                                double mu0);
   void select_qp(Shape shape);
   stageqp::FactorInfo factor_system();  // factors the selected system (every factorization)
-  void assemble_vectors(const VectorXd& rhs_c);         // the Newton system's h, b, g
-  double solve_refined();                               // the relative KKT residual left
+  void assemble_vectors(const VectorXd& rhs_c);  // the Newton system's h, b, g
+  double solve_refined();                        // the relative KKT residual left
+  double solve_refined_logged();  // the same, the residual in the log at print_level 9
   double augmented_multipliers(const VectorXd& rhs_c);  // equality_rows: augmented
   void accept_step(double alpha_pr, double alpha_du, const VectorXd& dx, const VectorXd& ds,
                    const VectorXd& yplus, const VectorXd& dzl, const VectorXd& dzu,
@@ -218,8 +219,16 @@ class Method {
     VectorXd c, dx, ds, yplus, dzl, dzu, dvl, dvu;
   } soc_;
   VectorXd lam_, jty_, gphis_, jdx_;
-  // Line search state.
-  std::vector<std::pair<double, double>> filter_;
+  // Line search state. The filter's entries, and Ipopt's filter reset heuristic's state:
+  // whether the last rejected trial was rejected by the filter (after passing the
+  // sufficient-decrease test), and the iterations in a row whose accepted trial followed such a
+  // rejection. One struct, so that the restoration phase sets all of it aside at once.
+  struct Filter {
+    std::vector<std::pair<double, double>> entries;
+    bool last_reject = false;
+    int rejections = 0;
+  };
+  Filter filter_;
   double theta_max_ = inf, theta_min_ = 0;
   double alpha_pr_ = 0, alpha_du_ = 0;
   double theta_cur_ = 0, phi_cur_ = 0, gd_ = 0;  // at the current iterate, for the line search
@@ -262,15 +271,10 @@ class Method {
   int rank_futile_ = 0;         // finer rank_tol trials in a row that did not help
   int n_solves_ = 0, n_inaccurate_solves_ = 0;  // Newton solves; those left above 1e-8
   double worst_residual_ = 0;                   // their largest relative residual
-  int n_emergency_ = 0;        // directions that could not be computed (restoration instead)
-  int max_weak_rows_ = 0;      // weak_row_tol: the most weak rows bordered in one factorization
-  std::string resto_failure_;  // why the last failed restoration phase failed (the summary)
-  // Ipopt's filter reset heuristic: whether the last rejected trial was rejected by the filter
-  // (after passing the sufficient-decrease test), the iterations in a row whose accepted trial
-  // followed such a rejection, and the resets (the summary).
-  bool last_reject_filter_ = false;
-  int filter_rejections_ = 0;
-  int n_filter_resets_ = 0;
+  int n_emergency_ = 0;            // directions that could not be computed (restoration instead)
+  int max_weak_rows_ = 0;          // weak_row_tol: the most weak rows bordered in one factorization
+  std::string resto_failure_;      // why the last failed restoration phase failed (the summary)
+  int n_filter_resets_ = 0;        // Ipopt's filter reset heuristic's resets (the summary)
   int n_resto_resets_ = 0;         // second-level restorations: p and n reset (the summary)
   bool resto_reset_last_ = false;  // the phase's last iteration was such a reset
 };

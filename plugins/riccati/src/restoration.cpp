@@ -131,18 +131,12 @@ Method::Resto Method::restoration() {
 
   // The original filter and thresholds are set aside; the phase has its own (and its own count
   // for the filter reset heuristic, as Ipopt's restoration phase has its own acceptor).
-  std::vector<std::pair<double, double>> original_filter;
+  Filter original_filter;
   std::swap(original_filter, filter_);
-  const bool orig_last_reject = last_reject_filter_;
-  const int orig_rejections = filter_rejections_;
-  last_reject_filter_ = false;
-  filter_rejections_ = 0;
   const double orig_theta_max = theta_max_, orig_theta_min = theta_min_;
   const double orig_mu = mu_;
   auto leave = [&](Resto r) {
     std::swap(original_filter, filter_);
-    last_reject_filter_ = orig_last_reject;
-    filter_rejections_ = orig_rejections;
     theta_max_ = orig_theta_max;
     theta_min_ = orig_theta_min;
     mu_ = orig_mu;
@@ -173,7 +167,7 @@ Method::Resto Method::restoration() {
       const double ph = barrier(f_, x_, s_slk_);
       mu_ = mu;
       bool in_filter = true;
-      for (const auto& [tf, pf] : original_filter)
+      for (const auto& [tf, pf] : original_filter.entries)
         if (th >= tf && ph >= pf) in_filter = false;
       if (in_filter && th <= o_.required_infeasibility_reduction * theta_ref) {
         bound_multipliers_after(x_ref, s_ref, zl0, zu0, vl0, vu0, orig_mu);
@@ -316,12 +310,7 @@ Method::Resto Method::restoration() {
     for (int i = 0; i < m_; ++i)
       if (pos[z(i)] < 0) rhs[i] = c_[i];  // the exact rows
     map_->assemble_vectors(blocks_, cs(qp_grad_), cs(row_shift_), cs(dg_), cs(rhs), shape, *qp_);
-    const double res = solve_refined();
-    if (o_.print_level >= 9) {
-      char buf[96];
-      std::snprintf(buf, sizeof buf, "  solve: relative KKT residual %.2e after refinement\n", res);
-      say(buf);
-    }
+    solve_refined_logged();
     dx.resize(n_);
     yplus = yr;
     fixed_mult_.assign(z(n_), 0.0);
