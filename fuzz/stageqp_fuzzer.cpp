@@ -128,6 +128,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   ro.border_last_rows = in.below(2) == 0;
   const double weak[] = {0.0, 0.5, 1.0};
   ro.weak_row_tol = weak[in.below(3)];
+  const double thresholds[] = {0.1, 1.0, 1e-6};  // the default, by magnitude, the loosest
+  ro.lu_pivot_threshold = thresholds[in.below(3)];
   const bool hint = in.below(2) == 0;
   RiccatiSolver riccati(qp, ro);
   exercise(riccati, qp, moderate, hint);

@@ -447,6 +447,29 @@ TEST_CASE("riccati solver: Ipopt's filter reset in the same iteration as Ipopt's
   CHECK(off.find("filter reset") == std::string::npos);
 }
 
+TEST_CASE("riccati solver: the short jump's first step is Ipopt's", "[riccati][rappelling]") {
+  // Ipopt computes its gradient-based scaling at the starting point as given, before pushing it
+  // into the bounds; at the pushed point the factors differ and so does every step. On the short
+  // jump the first step then differed from Ipopt's by 1.5e-6 relative (in x after one iteration);
+  // with the scaling at the same point what is left, 1e-7, is the recursion's rounding on this
+  // ill-conditioned system (the first KKT matrix's condition number is about 1e14).
+  Loaded l = load("tests/cli/data/mini_jump_improved.yaml");
+  const nlp::OptionMap o{{"tol", 1e-6}, {"max_iter", 1L}, {"print_level", 0L}};
+  ipopt::IpoptSolver ipopt(o);
+  const nlp::Result ip = ipopt.solve(l.nlp());
+  riccati::InteriorPoint ric(o);
+  const nlp::Result rc = ric.solve(l.nlp());
+  REQUIRE(ip.stats.iterations == 1);
+  REQUIRE(rc.stats.iterations == 1);
+  double num = 0, den = 0;
+  for (std::size_t i = 0; i < ip.solution.x.size(); ++i) {
+    num += std::pow(rc.solution.x[i] - ip.solution.x[i], 2);
+    den += std::pow(ip.solution.x[i], 2);
+  }
+  INFO("relative difference after one iteration: " << std::sqrt(num / den));
+  CHECK(std::sqrt(num / den) <= 5e-7);
+}
+
 TEST_CASE("riccati solver: the short rappelling jump as Ipopt solves it", "[riccati][rappelling]") {
   // The rope-biped's short jump (11 intervals, free dt, contacts, friction cones): degenerate
   // enough that the two solvers' iterates part after a few dozen iterations (flat directions of

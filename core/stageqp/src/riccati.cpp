@@ -95,6 +95,7 @@ struct RiccatiSolver::Step {
   VectorXd r, d, dt, y, w, t, kv, gv, z, mu;  // right-hand-side pieces (nv or mmax)
   VectorXd rs;         // row scales: row i of [Du Dx] enters the LU divided by its largest entry
   VectorXd up, own;    // lu()'s row maxima of the remaining control part and of the state part
+  VectorXd cw;         // lu()'s column weights 1/sqrt(R_jj), permuted with the columns
   int bad_pivot = -1;  // cholesky(): the pivot that failed,
   double bad_value = 0, bad_diag = 0;  // its value after elimination and its diagonal entry before
 
@@ -123,6 +124,7 @@ struct RiccatiSolver::Step {
     rs = VectorXd::Ones(mmax);
     up = VectorXd::Zero(mmax);
     own = VectorXd::Zero(mmax);
+    cw = VectorXd::Ones(nv);
   }
   int nz() const { return nv - rho; }
   int pushed() const { return m - rho; }
@@ -138,7 +140,7 @@ struct RiccatiSolver::Step {
   // magnitude, and a global threshold would drop real control parts of the small ones. Below
   // 1e-14 times the largest entry a pivot is round-off in any case (the only test where no state
   // columns are left, at the first stage).
-  void lu(double rank_tol) {
+  void lu(double rank_tol, double threshold) {
     const int nc = nv + nx;
     // Equilibrate the rows, so that rank_tol does not depend on the rows' units; the right-hand
     // side and the multipliers are scaled alike (rhs(), multipliers()).
@@ -151,6 +153,28 @@ struct RiccatiSolver::Step {
     for (int j = 0; j < nv; ++j) cp[static_cast<std::size_t>(j)] = j;
     rho = 0;
     if (m == 0 || nv == 0) return;
+    // Column weights 1/sqrt(R_jj) (1 where R_jj is not positive), in E's column order.
+    for (int j = 0; j < nv; ++j) {
+      const double rjj = R(j, j);
+      cw(j) = rjj > 0 && std::isfinite(rjj) ? 1.0 / std::sqrt(rjj) : 1.0;
+    }
+    // The entry of rows j..mact-1, columns j..nv-1 at least threshold * piv with the largest
+    // weighted magnitude (the first in row order); piv is the largest magnitude there.
+    auto choose = [&](int j, int mact, double piv, const VectorXd* rowmax, Eigen::Index& pi,
+                      Eigen::Index& pc) {
+      const double lim = threshold * piv;
+      double best = -1;
+      for (int i = j; i < mact; ++i) {
+        if (rowmax && (*rowmax)(i) < lim) continue;
+        for (int c = j; c < nv; ++c) {
+          const double a = std::abs(E(i, c));
+          if (a < lim) continue;
+          const double score = a * cw(c);
+          if (score > best) best = score, pi = i, pc = c;
+        }
+      }
+      return best >= 0;
+    };
     const double floor = 1e-14 * E.topLeftCorner(m, nc).cwiseAbs().maxCoeff();
     int mact = m;  // rows j..mact-1 are candidates, mact..m-1 have no rank in u
     auto swap_rows = [&](int a, int b) {
@@ -181,28 +205,17 @@ struct RiccatiSolver::Step {
       Eigen::Index pi = 0, pc = 0;
       double piv = 0;
       if (nx > 0) {
-        // From the row maxima: the first entry in row order holding the largest magnitude,
-        // without another pass over the block.
-        piv = up.segment(j, mact - j).maxCoeff();
-        pc = nv;
-        for (int i = j; i < mact; ++i) {
-          if (up(i) != piv) continue;
-          for (int c = j; c < pc; ++c)
-            if (std::abs(E(i, c)) == piv) {
-              pi = i, pc = c;
-              break;
-            }
-        }
-        if (pc == nv) break;  // no entry equals the maximum: not finite
+        piv = up.segment(j, mact - j).maxCoeff();  // from the row maxima
       } else {
-        piv = E.block(j, j, mact - j, nv - j).cwiseAbs().maxCoeff(&pi, &pc);
-        pi += j, pc += j;
+        piv = E.block(j, j, mact - j, nv - j).cwiseAbs().maxCoeff();
       }
-      if (!(piv > floor)) break;
+      if (!(piv > floor)) break;  // (also when not finite)
+      if (!choose(j, mact, piv, nx > 0 ? &up : nullptr, pi, pc)) break;
       if (pi != j) swap_rows(j, static_cast<int>(pi));
       if (pc != j) {
         E.col(j).head(m).swap(E.col(pc).head(m));
         std::swap(cp[static_cast<std::size_t>(j)], cp[static_cast<std::size_t>(pc)]);
+        std::swap(cw(j), cw(pc));
       }
       const int below = mact - j - 1;
       E.col(j).segment(j + 1, below) /= E(j, j);
@@ -423,6 +436,8 @@ RiccatiSolver::RiccatiSolver(std::vector<StageDims> dims, int np, RiccatiOptions
   StageQp check(dims_, np_);  // validates the dims with StageQp's messages
   if (!(opt_.rank_tol >= 0) || !(opt_.pivot_tol >= 0))
     throw std::invalid_argument("RiccatiSolver: rank_tol and pivot_tol must be >= 0");
+  if (!(opt_.lu_pivot_threshold > 0 && opt_.lu_pivot_threshold <= 1))
+    throw std::invalid_argument("RiccatiSolver: lu_pivot_threshold must be in (0, 1]");
   const int n = static_cast<int>(dims_.size());
   st_.resize(static_cast<std::size_t>(n) + 1);
   int mx = 0, mu = 0;
@@ -684,7 +699,7 @@ FactorInfo RiccatiSolver::recursion(const StageQp& qp, bool border) {
       s.E.block(own, 0, ngam, nu + nxt).noalias() = n.gamma_rows() * BA;
       s.m += ngam;
     }
-    s.lu(opt_.rank_tol);
+    s.lu(opt_.rank_tol, opt_.lu_pivot_threshold);
     if (s.has_null_row())
       return fail(Inertia::rank_deficient, k,
                   "its rows, with those pushed back to it, are linearly dependent");
@@ -725,7 +740,7 @@ FactorInfo RiccatiSolver::recursion(const StageQp& qp, bool border) {
   s0.R = first.P;
   s0.m = first.pushed();
   s0.E.topLeftCorner(s0.m, s0.nv) = first.gamma_rows();
-  s0.lu(opt_.rank_tol);
+  s0.lu(opt_.rank_tol, opt_.lu_pivot_threshold);
   if (s0.rho < s0.m || s0.has_null_row())
     return fail(Inertia::rank_deficient, 0, "the rows left on the initial state are dependent");
   if (!s0.reduce(opt_.pivot_tol, w.sc))

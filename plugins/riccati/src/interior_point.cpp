@@ -56,6 +56,7 @@ std::unique_ptr<stageqp::KktSolver> Method::make_kkt(const stageqp::StageQp& sha
     return std::make_unique<stageqp::RiccatiSolver>(
         shape, stageqp::RiccatiOptions{.rank_tol = o_.rank_tol,
                                        .pivot_tol = o_.pivot_tol,
+                                       .lu_pivot_threshold = o_.lu_pivot_threshold,
                                        .border_last_rows = border_rows_,
                                        .weak_row_tol = o_.weak_row_tol});
   return std::make_unique<stageqp::DenseKktSolver>(shape);  // its own tolerances
@@ -133,15 +134,25 @@ bool Method::eval_derivatives() {
   return ok;
 }
 
-void Method::compute_scaling() {
+// Gradient-based scaling as Ipopt's: at the starting point as given, before its push into the
+// bounds (Ipopt evaluates the user's point; at the pushed one the factors differ, and with them
+// every step: on the short jump the first step by 1e-4 relative). Where the given point cannot
+// be evaluated, the pushed one (x_) serves.
+void Method::compute_scaling(const VectorXd& start) {
   df_ = o_.obj_scaling_factor;
   dg_ = VectorXd::Ones(m_);
   if (!o_.gradient_scaling) return;
   VectorXd grad(n_);
-  if (!p_.eval_grad_f(cs(x_), ms(grad)))
-    throw std::runtime_error("the objective's gradient cannot be evaluated at the starting point");
-  if (!s_.eval_jacobians(cs(x_), blocks_))
-    throw std::runtime_error("the constraint Jacobian cannot be evaluated at the starting point");
+  const VectorXd* at = &start;
+  if (!p_.eval_grad_f(cs(*at), ms(grad)) || !grad.allFinite() ||
+      !s_.eval_jacobians(cs(*at), blocks_)) {
+    at = &x_;
+    if (!p_.eval_grad_f(cs(*at), ms(grad)))
+      throw std::runtime_error(
+          "the objective's gradient cannot be evaluated at the starting point");
+    if (!s_.eval_jacobians(cs(*at), blocks_))
+      throw std::runtime_error("the constraint Jacobian cannot be evaluated at the starting point");
+  }
   const double gmax = o_.nlp_scaling_max_gradient;
   const double gn = grad.lpNorm<Eigen::Infinity>();
   if (gn > gmax) df_ *= std::max(o_.nlp_scaling_min_value, gmax / gn);
@@ -158,8 +169,21 @@ void Method::compute_scaling() {
           std::max(rmax[in.rows[i]],
                    b.g_jacobian.row(static_cast<Eigen::Index>(i)).lpNorm<Eigen::Infinity>());
   }
+  int scaled = 0;
   for (int i = 0; i < m_; ++i)
-    if (rmax[i] > gmax) dg_[i] = std::max(o_.nlp_scaling_min_value, gmax / rmax[i]);
+    if (rmax[i] > gmax) {
+      dg_[i] = std::max(o_.nlp_scaling_min_value, gmax / rmax[i]);
+      ++scaled;
+    }
+  if (o_.print_level >= 8) {
+    char buf[200];
+    std::snprintf(
+        buf, sizeof buf,
+        "objective scaling factor = %.17g (gradient at the %s); %d of %d rows scaled\n", df_,
+        at == &start ? "starting point before its push into the bounds" : "pushed starting point",
+        scaled, m_);
+    say(buf);
+  }
 }
 
 // Ipopt's push of a point into its bounds (bound_push, bound_frac).
@@ -174,7 +198,7 @@ static double push_into(double v, double l, double u, bool hl, bool hu, double k
   return v;
 }
 
-void Method::init_point(const nlp::Point* warm) {
+void Method::init_point(const nlp::Point* warm, VectorXd& start) {
   x_.resize(n_);
   if (warm) {
     for (int j = 0; j < n_; ++j) x_[j] = warm->x[z(j)];
@@ -186,7 +210,9 @@ void Method::init_point(const nlp::Point* warm) {
   const bool warm_duals = warm && o_.warm_start_init_point;
   const double k1 = warm_duals ? o_.warm_start_bound_push : o_.bound_push;
   const double k2 = warm_duals ? o_.warm_start_bound_push : o_.bound_frac;
+  start = x_;
   for (int j = 0; j < n_; ++j) {
+    if (fixed_[z(j)]) start[j] = xl_[j];
     if (!std::isfinite(x_[j]))
       throw std::invalid_argument("the starting point's entry " + std::to_string(j) +
                                   " is not finite");
@@ -1454,10 +1480,11 @@ void Method::size_buffers() {
 nlp::Result Method::run(const nlp::Point* warm) {
   classify();
   size_buffers();
-  init_point(warm);
+  VectorXd start;
+  init_point(warm, start);
   if (!eval_values(x_, f_, g_))
     throw std::runtime_error("the objective or the rows cannot be evaluated at the starting point");
-  compute_scaling();
+  compute_scaling(start);
   init_slacks_and_multipliers(warm);
   residual(g_, s_slk_, c_);
   select_qp(Shape::hard);

@@ -62,8 +62,10 @@ class Method {
   std::unique_ptr<stageqp::KktSolver> make_kkt(const stageqp::StageQp& shape) const;
   void classify();
   void size_buffers();
-  void init_point(const nlp::Point* warm);
-  void compute_scaling();
+  // x_ from the guess (or warm start), pushed into its bounds; the point before the push goes to
+  // start_ (Ipopt's scaling is computed there).
+  void init_point(const nlp::Point* warm, VectorXd& start);
+  void compute_scaling(const VectorXd& start);
   void init_slacks_and_multipliers(const nlp::Point* warm);
   void least_squares_multipliers(double max_norm);
   // ---- evaluations ----

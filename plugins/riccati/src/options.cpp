@@ -150,6 +150,10 @@ const nlp::OptionTable& option_table() {
           OptionInfo::real("pivot_tol", 1e-12, 0, 1,
                            "A reduced Hessian's Cholesky pivot at most this times its own "
                            "diagonal entry fails the inertia test"),
+          OptionInfo::real("lu_pivot_threshold", 0.1, 1e-6, 1,
+                           "The stage rows' elimination pivots on the column of least "
+                           "curvature among entries of at least this times the largest "
+                           "(1: the largest entry)"),
           // Pushed back, a fixed final state is eliminated through pivots of order dt^j, and
           // the multipliers lose as many digits (B1 at N = 3200 stalls on that).
           // Ipopt's meaning: each solve is refined at least min and at most max times, and
@@ -294,6 +298,7 @@ Settings read_settings(const nlp::OptionMap& o) {
                                                        ")");
   s.rank_tol = real(o, "rank_tol");
   s.pivot_tol = real(o, "pivot_tol");
+  s.lu_pivot_threshold = real(o, "lu_pivot_threshold");
   s.weak_row_tol = real(o, "weak_row_tol");
   const std::string terminal = text(o, "terminal_rows");
   s.terminal_rows = terminal == "border" ? Settings::Terminal::border

@@ -44,7 +44,7 @@ struct Settings {
   double constr_mult_reset_threshold, bound_mult_reset_threshold;
   // Linear algebra and output.
   std::string kkt_solver;
-  double rank_tol, weak_row_tol, pivot_tol;
+  double rank_tol, weak_row_tol, pivot_tol, lu_pivot_threshold;
   int min_refinement_steps, max_refinement_steps;
   double refinement_tol;
   int refinement_trial_interval;

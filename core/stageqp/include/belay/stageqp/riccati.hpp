@@ -58,6 +58,14 @@ struct RiccatiOptions {
   // A Cholesky pivot <= pivot_tol times its own diagonal entry (before elimination) is not
   // positive.
   double pivot_tol = 1e-12;
+  // The row elimination's pivots: among the entries of at least lu_pivot_threshold times the
+  // largest magnitude left, the one whose column has the least curvature (the largest
+  // |entry| / sqrt(R_jj)). A control pressed against its bound (R_jj = its barrier term, up to
+  // 1e15 at the end of a solve) then stays a free coordinate of the reduced Hessian instead of
+  // being eliminated into the others, where its term would swamp their curvature in round-off
+  // (the inertia test would then see a pivot of 1e-15 of its diagonal). 1: the largest entry
+  // (complete pivoting by magnitude).
+  double lu_pivot_threshold = 0.1;
   // The last stage's rows as a border (above); false pushes them back like any state rows.
   bool border_last_rows = true;
   // Weak state rows as a border too (0: none). A row of stage k >= 1 without a control part
