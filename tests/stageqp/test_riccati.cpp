@@ -564,13 +564,14 @@ TEST_CASE("RiccatiOptions: rank_tol decides which rows have rank in u, pivot_tol
   CHECK(blunt.control_rank(2) == 0);
   CHECK(blunt.pushed_rows(2) == 1);
 
-  // Two controls that enter nothing, with curvature [1 1; 1 1 + 1e-14]: the second pivot is
-  // 1e-14 of its diagonal, zero to the default pivot_tol, positive to pivot_tol = 0.
+  // Two controls that enter nothing, with curvature [1 1; 1 1 + 1e-15]: the second pivot is
+  // 1e-15 of its diagonal (1.1e-15 in floating point), zero to the default pivot_tol 1e-14,
+  // positive to pivot_tol = 0.
   qp = random_qp(uniform_dims(3, 3, 2, 0, 0), 0, 96);
   qp[2].H.middleRows(3, 2).setZero();
   qp[2].H.middleCols(3, 2).setZero();
   qp[2].H.block(3, 3, 2, 2).setOnes();
-  qp[2].H(4, 4) += 1e-14;
+  qp[2].H(4, 4) += 1e-15;
   qp[2].B.setZero();
   RiccatiSolver strict(qp);
   const FactorInfo fs = strict.factor(qp);
@@ -585,18 +586,19 @@ TEST_CASE("RiccatiOptions: rank_tol decides which rows have rank in u, pivot_tol
 TEST_CASE("RiccatiOptions: lu_pivot_threshold keeps a control at its bound a free coordinate",
           "[stageqp][riccati]") {
   // Stage 1: one row 2 u_0 + u_1 + u_2 + (x part) = g, and u_0 pressed against a bound (a barrier
-  // term of 1e15 on its diagonal, as at the end of a solve). Eliminating u_0 through the row (its
-  // entry is the largest) puts 1e15/4 into every entry of the reduced Hessian of (u_1, u_2), whose
-  // second pivot, O(1), is then round-off of 2.5e14-sized terms: the inertia test fails on a
-  // convex QP. Pivoting on u_1 (the largest entry over sqrt(curvature) among those of at least
-  // lu_pivot_threshold of the largest) leaves the 1e15 on u_0's own diagonal.
+  // term of 1e16 on its diagonal, as at the end of a solve). Eliminating u_0 through the row (its
+  // entry is the largest) puts 1e16/4 into every entry of the reduced Hessian of (u_1, u_2), whose
+  // second pivot, O(1), is then the difference of 2.5e15-sized terms (1e-15 of its diagonal, below
+  // pivot_tol): the inertia test fails on a convex QP. Pivoting on u_1 (the largest entry over
+  // sqrt(curvature) among those of at least lu_pivot_threshold of the largest) leaves the 1e16 on
+  // u_0's own diagonal.
   auto dims = uniform_dims(3, 3, 3, 0, 0);
   dims[1].ng = 1;
   StageQp qp = random_qp(dims, 0, 98);
   qp[1].G(0, 3) = 2.0;
   qp[1].G(0, 4) = 1.0;
   qp[1].G(0, 5) = 1.0;
-  qp[1].H(3, 3) += 1e15;
+  qp[1].H(3, 3) += 1e16;
   RiccatiOptions magnitude;
   magnitude.lu_pivot_threshold = 1;
   RiccatiSolver largest(qp, magnitude);
@@ -604,19 +606,18 @@ TEST_CASE("RiccatiOptions: lu_pivot_threshold keeps a control at its bound a fre
   INFO(fl.notes);
   CHECK(fl.inertia == Inertia::not_positive_definite);
   CHECK(fl.stage == 1);
-  RiccatiSolver weighted(qp);  // the default threshold, 0.1
+  CHECK(largest.control_rank(1) == 1);  // the row was eliminated (through u_0), not pushed
+  RiccatiSolver weighted(qp);           // the default threshold, 0.1
   REQUIRE(weighted.factor(qp).inertia == Inertia::correct);
   CHECK(weighted.control_rank(1) == 1);
-  // The same QP with the bound term 1e4 instead (both pivot choices pass there) is the
-  // reference for the solution's well-determined part: u_0 is then small but not negligible,
-  // so compare the solve's KKT residual, relative to the terms it sums.
+  // The solve's KKT residual, relative to the solution's size.
   QpSolution sw = make_solution(qp);
   weighted.solve(qp, sw);
   const double scale = std::max(1.0, std::max(max_abs(sw.x), max_abs(sw.lambda)));
   CHECK(kkt_residual(qp, sw) < 1e-9 * scale);
   // And against the dense solver where its eigenvalue test can judge (bound term 1e4): the
   // weighted choice gives the same solution as the magnitude choice and as dense.
-  qp[1].H(3, 3) -= 1e15 - 1e4;
+  qp[1].H(3, 3) -= 1e16 - 1e4;
   RiccatiSolver largest4(qp, magnitude);
   REQUIRE(largest4.factor(qp).inertia == Inertia::correct);
   check_against_dense(qp, 99);

@@ -93,10 +93,12 @@ struct RiccatiSolver::Step {
   std::vector<int> rp, cp;  // row i of E is row rp[i] of [Du Dx]; column j is v[cp[j]]
   MatrixXd Z, Y, C, T, K;   // nv x nz, nv x nx, nz x nz (lower), nz x nx, nv x nx
   VectorXd r, d, dt, y, w, t, kv, gv, z, mu;  // right-hand-side pieces (nv or mmax)
-  VectorXd rs;         // row scales: row i of [Du Dx] enters the LU divided by its largest entry
-  VectorXd up, own;    // lu()'s row maxima of the remaining control part and of the state part
-  VectorXd cw;         // lu()'s column weights 1/sqrt(R_jj), permuted with the columns
-  int bad_pivot = -1;  // cholesky(): the pivot that failed,
+  VectorXd rs;       // row scales: row i of [Du Dx] enters the LU divided by its largest entry
+  VectorXd up, own;  // lu()'s row maxima of the remaining control part and of the state part
+  VectorXd cw;       // lu()'s column weights 1/sqrt(R_jj), permuted with the columns
+  VectorXd sc_rows;  // lu()'s best weighted score per row (scratch)
+  Eigen::RowVectorXd sc_cols;          // and per column of the best row
+  int bad_pivot = -1;                  // cholesky(): the pivot that failed,
   double bad_value = 0, bad_diag = 0;  // its value after elimination and its diagonal entry before
 
   // Stage data (unused by the stage-0 problem): cost-to-go V(x~) = 1/2 x~'P x~ + pv'x~ on the
@@ -125,6 +127,8 @@ struct RiccatiSolver::Step {
     up = VectorXd::Zero(mmax);
     own = VectorXd::Zero(mmax);
     cw = VectorXd::Ones(nv);
+    sc_rows = VectorXd::Zero(mmax);
+    sc_cols = Eigen::RowVectorXd::Zero(nv);
   }
   int nz() const { return nv - rho; }
   int pushed() const { return m - rho; }
@@ -158,22 +162,42 @@ struct RiccatiSolver::Step {
       const double rjj = R(j, j);
       cw(j) = rjj > 0 && std::isfinite(rjj) ? 1.0 / std::sqrt(rjj) : 1.0;
     }
-    // The entry of rows j..mact-1, columns j..nv-1 at least threshold * piv with the largest
-    // weighted magnitude (the first in row order); piv is the largest magnitude there.
-    auto choose = [&](int j, int mact, double piv, const VectorXd* rowmax, Eigen::Index& pi,
-                      Eigen::Index& pc) {
-      const double lim = threshold * piv;
-      double best = -1;
-      for (int i = j; i < mact; ++i) {
-        if (rowmax && (*rowmax)(i) < lim) continue;
-        for (int c = j; c < nv; ++c) {
-          const double a = std::abs(E(i, c));
-          if (a < lim) continue;
-          const double score = a * cw(c);
-          if (score > best) best = score, pi = i, pc = c;
+    // The entry of rows j..mact-1, columns j..nv-1 of at least threshold * piv (piv: the
+    // largest magnitude there) with the largest |entry| * cw. Branch-free, so that it
+    // vectorizes: an entry's eligibility is clamp((|e| - lim) * big + 1, 0, 1), which is 1 from
+    // lim on (the largest entry always) and 0 up to lim (1 - 1e-12); first the rows' best
+    // scores, then the best row's column (the first in row and column order holding the best
+    // score).
+    auto choose = [&](int j, int mact, double piv, Eigen::Index& pi, Eigen::Index& pc) {
+      const double lim = threshold * piv, big = 1e12 / lim;
+      const int nr = mact - j, ncv = nv - j;
+      const auto wts = cw.segment(j, ncv).transpose().array();
+      auto score = [&](const auto& a) {
+        return a * ((a - lim) * big + 1.0).min(1.0).max(0.0);  // times the weights below
+      };
+      auto best = sc_rows.head(nr);
+      auto row = sc_cols.head(ncv);
+      auto find = [&](double top) {  // the column of pi's row holding top
+        for (pc = 0; pc < ncv && row(pc) != top; ++pc) {
         }
+        return pc < ncv;
+      };
+      // Usually the largest weighted entry is eligible itself: then one pass of three
+      // operations an entry finds it.
+      best = (E.block(j, j, nr, ncv).array().abs().rowwise() * wts).rowwise().maxCoeff();
+      double top = best.maxCoeff(&pi);
+      if (!(top > 0)) return false;
+      row = (E.row(j + pi).segment(j, ncv).array().abs() * wts).matrix();
+      if (!find(top)) return false;  // not finite
+      if (!(std::abs(E(j + pi, j + pc)) >= lim)) {
+        best = (score(E.block(j, j, nr, ncv).array().abs()).rowwise() * wts).rowwise().maxCoeff();
+        top = best.maxCoeff(&pi);
+        if (!(top > 0)) return false;
+        row = (score(E.row(j + pi).segment(j, ncv).array().abs()) * wts).matrix();
+        if (!find(top)) return false;  // not reached: the row's maximum is one of its entries
       }
-      return best >= 0;
+      pi += j, pc += j;
+      return true;
     };
     const double floor = 1e-14 * E.topLeftCorner(m, nc).cwiseAbs().maxCoeff();
     int mact = m;  // rows j..mact-1 are candidates, mact..m-1 have no rank in u
@@ -210,7 +234,7 @@ struct RiccatiSolver::Step {
         piv = E.block(j, j, mact - j, nv - j).cwiseAbs().maxCoeff();
       }
       if (!(piv > floor)) break;  // (also when not finite)
-      if (!choose(j, mact, piv, nx > 0 ? &up : nullptr, pi, pc)) break;
+      if (!choose(j, mact, piv, pi, pc)) break;
       if (pi != j) swap_rows(j, static_cast<int>(pi));
       if (pc != j) {
         E.col(j).head(m).swap(E.col(pc).head(m));

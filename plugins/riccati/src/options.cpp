@@ -147,7 +147,7 @@ const nlp::OptionTable& option_table() {
           // tiny pivot whose gains swamp the cost-to-go.
           OptionInfo::real("rank_tol", 1e-8, 0, 1,
                            "Relative pivot below which a stage row has no rank in the controls"),
-          OptionInfo::real("pivot_tol", 1e-12, 0, 1,
+          OptionInfo::real("pivot_tol", 1e-14, 0, 1,
                            "A reduced Hessian's Cholesky pivot at most this times its own "
                            "diagonal entry fails the inertia test"),
           OptionInfo::real("lu_pivot_threshold", 0.1, 1e-6, 1,

@@ -56,8 +56,10 @@ struct RiccatiOptions {
   // stack is round-off.
   double rank_tol = 1e-8;
   // A Cholesky pivot <= pivot_tol times its own diagonal entry (before elimination) is not
-  // positive.
-  double pivot_tol = 1e-12;
+  // positive. Its round-off is about n eps times that entry (n <= 27 on the rappelling problems:
+  // 6e-15); 1e-14 leaves a small margin above it. (1e-12 failed positive pivots 100 times their
+  // round-off at the end of the gap and the climb, where barrier terms of 1e11 sit on diagonals.)
+  double pivot_tol = 1e-14;
   // The row elimination's pivots: among the entries of at least lu_pivot_threshold times the
   // largest magnitude left, the one whose column has the least curvature (the largest
   // |entry| / sqrt(R_jj)). A control pressed against its bound (R_jj = its barrier term, up to
