@@ -392,6 +392,24 @@ TEST_CASE("riccati solver: pivot_tol reaches the recursion's inertia test", "[ri
   CHECK_FALSE(r.stats.success);
 }
 
+TEST_CASE("riccati solver: lu_pivot_threshold reaches the recursion's row elimination",
+          "[riccati][rappelling]") {
+  // The short jump's stage rows have several controls each, so which one a row fixes depends on
+  // the threshold: 1 (by magnitude) and the default (by curvature) give other rounding and, after
+  // 30 iterations, other iterates; the same threshold twice gives the same bits.
+  Loaded l = load("tests/cli/data/mini_jump_improved.yaml");
+  auto run = [&](double threshold) {
+    riccati::InteriorPoint s(
+        {{"tol", 1e-6}, {"max_iter", 30L}, {"print_level", 0L}, {"lu_pivot_threshold", threshold}});
+    return s.solve(l.nlp()).solution.x;
+  };
+  const std::vector<double> weighted = run(0.1), again = run(0.1), magnitude = run(1.0);
+  CHECK(max_diff(weighted, again) == 0.0);
+  CHECK(max_diff(weighted, magnitude) > 1e-9);
+  riccati::InteriorPoint bad;
+  CHECK_THROWS_AS(bad.set_option("lu_pivot_threshold", 0.0), nlp::OptionError);
+}
+
 TEST_CASE("riccati solver: a failed restoration phase says why", "[riccati][resto]") {
   // max_resto_iter 0: started in the phase, on the cart-pole's infeasible guess, it fails after
   // its first step, before it could see that step restore feasibility, and there is no
