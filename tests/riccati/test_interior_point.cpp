@@ -7,6 +7,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdlib>
+#include <utility>
 
 #include "belay/ipopt/solver.hpp"
 #include "belay/nlp/stage_structure.hpp"
@@ -44,6 +45,14 @@ nlp::Result solve_riccati(nlp::Problem& p, nlp::OptionMap extra = {}) {
 nlp::Result solve_ipopt(nlp::Problem& p) {
   ipopt::IpoptSolver s({{"tol", 1e-8}, {"print_level", 0L}});
   return s.solve(p);
+}
+
+// Ipopt's result and the riccati solver's with the same options.
+std::pair<nlp::Result, nlp::Result> solve_both(nlp::Problem& p, const nlp::OptionMap& o) {
+  ipopt::IpoptSolver ipopt(o);
+  nlp::Result ip = ipopt.solve(p);
+  riccati::InteriorPoint ric(o);
+  return {std::move(ip), ric.solve(p)};
 }
 
 double max_diff(const std::vector<double>& a, const std::vector<double>& b) {
@@ -268,10 +277,7 @@ TEST_CASE("riccati solver: a tolerance it cannot reach ends at an acceptable poi
   // optimum: 5.756765 against 5.755881).
   Loaded l = load("benchmarks/problems/hanging_chain_n4.yaml");
   const nlp::OptionMap o{{"tol", 1e-15}, {"max_iter", 500L}, {"print_level", 0L}};
-  ipopt::IpoptSolver ipopt(o);
-  const nlp::Result ip = ipopt.solve(l.nlp());
-  riccati::InteriorPoint ric(o);
-  const nlp::Result rc = ric.solve(l.nlp());
+  const auto [ip, rc] = solve_both(l.nlp(), o);
   INFO("ipopt: " << ip.stats.status << " " << ip.stats.iterations
                  << " it; riccati: " << rc.stats.status << " " << rc.stats.iterations << " it");
   REQUIRE(ip.stats.status == "Solved_To_Acceptable_Level");
@@ -473,10 +479,7 @@ TEST_CASE("riccati solver: the short jump's first step is Ipopt's", "[riccati][r
   // ill-conditioned system (the first KKT matrix's condition number is about 1e14).
   Loaded l = load("tests/cli/data/mini_jump_improved.yaml");
   const nlp::OptionMap o{{"tol", 1e-6}, {"max_iter", 1L}, {"print_level", 0L}};
-  ipopt::IpoptSolver ipopt(o);
-  const nlp::Result ip = ipopt.solve(l.nlp());
-  riccati::InteriorPoint ric(o);
-  const nlp::Result rc = ric.solve(l.nlp());
+  const auto [ip, rc] = solve_both(l.nlp(), o);
   REQUIRE(ip.stats.iterations == 1);
   REQUIRE(rc.stats.iterations == 1);
   double num = 0, den = 0;
@@ -496,10 +499,7 @@ TEST_CASE("riccati solver: the short rappelling jump as Ipopt solves it", "[ricc
   Loaded l = load("tests/cli/data/mini_jump_improved.yaml");
   const nlp::OptionMap o{
       {"tol", 1e-6}, {"constr_viol_tol", 1e-6}, {"max_iter", 3000L}, {"print_level", 0L}};
-  ipopt::IpoptSolver ipopt(o);
-  const nlp::Result ip = ipopt.solve(l.nlp());
-  riccati::InteriorPoint ric(o);
-  const nlp::Result rc = ric.solve(l.nlp());
+  const auto [ip, rc] = solve_both(l.nlp(), o);
   INFO("ipopt: " << ip.stats.status << " " << ip.stats.iterations
                  << " it, f = " << ip.stats.objective << "; riccati: " << rc.stats.status << " "
                  << rc.stats.iterations << " it, f = " << rc.stats.objective);
