@@ -351,14 +351,47 @@ TEST_CASE("riccati solver: a restoration phase at the start, dynamics relaxed or
   }
 }
 
+TEST_CASE("riccati solver: the restoration phase takes Ipopt's steps", "[riccati][resto]") {
+  // B1 started in restoration: the phase's iterates are Ipopt 3.11's, to 2e-10 after ten
+  // iterations (Ipopt numbers the phase's start as an iteration of its own, hence its 11). What
+  // that took: the proximity term's weight sqrt(mu) at the phase's current mu, its derivatives
+  // weighted by D_R as Ipopt 3.11 does (resto_proximity_form), the phase's barrier test on the
+  // scaled error, and its end on the max-norm infeasibility. Before, the first step was 5 % off.
+  Loaded l = load("benchmarks/problems/cart_pole.yaml");
+  ipopt::IpoptSolver ipopt(
+      {{"start_with_resto", std::string("yes")}, {"max_iter", 11L}, {"print_level", 0L}});
+  const nlp::Result ip = ipopt.solve(l.nlp());
+  auto riccati_x = [&](const std::string& form) {
+    riccati::InteriorPoint ric({{"start_with_resto", std::string("yes")},
+                                {"max_iter", 10L},
+                                {"print_level", 0L},
+                                {"resto_proximity_form", form}});
+    return ric.solve(l.nlp()).solution.x;
+  };
+  auto rel = [&](const std::vector<double>& x) {
+    double num = 0, den = 0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      num += std::pow(x[i] - ip.solution.x[i], 2);
+      den += std::pow(ip.solution.x[i], 2);
+    }
+    return std::sqrt(num / den);
+  };
+  const double d311 = rel(riccati_x("ipopt-3.11")), exact = rel(riccati_x("exact"));
+  INFO("after ten iterations: ipopt-3.11 form " << d311 << ", exact form " << exact);
+  CHECK(d311 <= 1e-8);
+  CHECK(exact > 1e-4);  // the other form is another phase (and so a test of the option)
+}
+
 TEST_CASE("riccati solver: a failing restoration line search resets p and n (second level)",
           "[riccati][resto]") {
-  // Filter margins of 0.5 (Ipopt's 1e-5 and 1e-8) make the phase's line search fail on the
-  // brachistochrone started in restoration, at its 33rd iteration in every build measured. Ipopt's
-  // answer there (RestoRestorationPhase) is to keep x, s and the multipliers and reset p and n to
-  // their closed form at the current residuals; from there the solve reaches Ipopt's optimum.
-  // With resto_second_level no, the same point ends the phase: Restoration_Failed, saying why.
-  Loaded l = load("benchmarks/problems/brachistochrone.yaml");
+  // Filter margins of 0.9 (Ipopt's 1e-5 and 1e-8) make the phase's line search fail on the
+  // chain (n = 4) started in restoration, twice, in both builds measured. Ipopt's answer there
+  // (RestoRestorationPhase) is to keep x, s and the multipliers and reset p and n to their
+  // closed form at the current residuals; from there the solve reaches Ipopt's optimum. With
+  // resto_second_level no, the first such point ends the phase: Restoration_Failed, saying why.
+  // (Until the phase's exit test and proximity weight were Ipopt's, the brachistochrone with
+  // margins of 0.5 did this; its phase now succeeds there as Ipopt's does.)
+  Loaded l = load("benchmarks/problems/hanging_chain_n4.yaml");
   const nlp::Result ip = solve_ipopt(l.nlp());
   REQUIRE(ip.stats.success);
   for (const std::string second : {"yes", "no"}) {
@@ -366,8 +399,8 @@ TEST_CASE("riccati solver: a failing restoration line search resets p and n (sec
     std::string log;
     riccati::InteriorPoint s({{"print_level", 5L},
                               {"start_with_resto", std::string("yes")},
-                              {"gamma_theta", 0.5},
-                              {"gamma_phi", 0.5},
+                              {"gamma_theta", 0.9},
+                              {"gamma_phi", 0.9},
                               {"resto_second_level", second}});
     s.set_log_sink([&](std::string_view t) { log += t; });
     const nlp::Result r = s.solve(l.nlp());

@@ -729,9 +729,20 @@ bool Method::factor_inertia_corrected() {
       ++n_delta_c_;
       continue;
     }
-    delta_w_ *= delta_w_last_ == 0 ? o_.perturb_inc_fact_first : o_.perturb_inc_fact;
-    if (delta_w_ > o_.max_hessian_perturbation) return false;
+    delta_w_ = raised_delta_w(delta_w_);
+    if (delta_w_ > o_.max_hessian_perturbation) {
+      delta_w_last_ = 0;  // as Ipopt's: the history is dropped with a failed correction
+      return false;
+    }
   }
+}
+
+// Ipopt's increase of delta_w for a wrong inertia (PDPerturbationHandler): by
+// perturb_inc_fact_first when there is no history or the history is far below the current value
+// (1e5 times), else by perturb_inc_fact.
+double Method::raised_delta_w(double d) const {
+  const bool first = delta_w_last_ == 0 || 1e5 * delta_w_last_ < d;
+  return d * (first ? o_.perturb_inc_fact_first : o_.perturb_inc_fact);
 }
 
 // Pushed back, the last stage's rows cost nothing more than any stage's rows where the stage

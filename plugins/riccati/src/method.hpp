@@ -128,6 +128,7 @@ class Method {
   void select_qp(Shape shape);
   stageqp::FactorInfo factor_system();  // factors the selected system (every factorization)
   void assemble_vectors(const VectorXd& rhs_c);  // the Newton system's h, b, g
+  double raised_delta_w(double d) const;         // Ipopt's increase for a wrong inertia
   double solve_refined();                        // the relative KKT residual left
   double solve_refined_logged();  // the same, the residual in the log at print_level 9
   double augmented_multipliers(const VectorXd& rhs_c);  // equality_rows: augmented

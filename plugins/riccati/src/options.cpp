@@ -137,6 +137,14 @@ const nlp::OptionTable& option_table() {
                              "yes: where the restoration phase's line search fails, p and n "
                              "are reset at the current point as in Ipopt's second-level "
                              "restoration; no: the phase fails there"),
+          // Ipopt 3.11 (Debian 12's, the reference of the tests) differentiates its proximity
+          // term zeta/2 |D_R (x - x_R)|^2 with D_R where D_R^2 belongs (RestoIpoptNLP::grad_f
+          // and h; later versions use D_R^2). With that form the first restoration step on the
+          // cart-pole is Ipopt's to 1.6e-11, with the exact one 5 % off.
+          OptionInfo::choice("resto_proximity_form", {"ipopt-3.11", "exact"},
+                             "The restoration phase's proximity term in its gradient and "
+                             "Hessian: ipopt-3.11: weighted by D_R, as Ipopt 3.11; exact: by "
+                             "D_R^2, the derivatives of the term (as Ipopt 3.14)"),
           // Linear algebra and output.
           OptionInfo::choice("kkt_solver", {"riccati", "dense"},
                              "riccati: the stage recursion; dense: the whole KKT matrix, "
@@ -283,6 +291,7 @@ Settings read_settings(const nlp::OptionMap& o) {
   s.resto_relax_dynamics = text(o, "resto_relax_dynamics") == "yes";
   s.start_with_resto = text(o, "start_with_resto") == "yes";
   s.resto_second_level = text(o, "resto_second_level") == "yes";
+  s.resto_proximity_exact = text(o, "resto_proximity_form") == "exact";
   s.constr_mult_reset_threshold = real(o, "constr_mult_reset_threshold");
   s.bound_mult_reset_threshold = real(o, "bound_mult_reset_threshold");
   s.kkt_solver = text(o, "kkt_solver");

@@ -23,7 +23,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <string>
+#include <utility>
 
 #include "method.hpp"
 
@@ -81,14 +83,23 @@ Method::Resto Method::restoration() {
   shortened_ = 0;
   in_watchdog_ = false;
   const double theta_ref = theta(c_);
+  // Ipopt's reference for leaving the phase: the primal infeasibility (max norm) and the barrier
+  // objective of the point where it started.
+  const double inf_pr_ref = c_.size() ? c_.lpNorm<Eigen::Infinity>() : 0.0;
+  const double phi_ref = phi_cur_;
   // Ipopt puts the point that failed into the filter, so that the phase must leave it behind.
   add_to_filter(theta_cur_, phi_cur_);
   const VectorXd x_ref = x_, s_ref = s_slk_;
   const VectorXd zl0 = zl_, zu0 = zu_, vl0 = vl_, vu0 = vu_;  // the original problem's
-  const double zeta = std::sqrt(mu_);
-  VectorXd dr2 = VectorXd::Zero(n_);
+  // D_R^2 in the term itself; in its gradient and Hessian D_R^2 or, as Ipopt 3.11, D_R
+  // (resto_proximity_form).
+  VectorXd dr2 = VectorXd::Zero(n_), drd = VectorXd::Zero(n_);
   for (int j = 0; j < n_; ++j)
-    if (!fixed_[z(j)]) dr2[j] = std::pow(std::min(1.0, 1.0 / std::abs(x_ref[j])), 2);
+    if (!fixed_[z(j)]) {
+      const double d = std::min(1.0, 1.0 / std::abs(x_ref[j]));
+      dr2[j] = d * d;
+      drd[j] = o_.resto_proximity_exact ? d * d : d;
+    }
   // The relaxed rows.
   std::vector<int> rows;
   std::vector<int> pos(z(m_), -1);
@@ -100,6 +111,10 @@ Method::Resto Method::restoration() {
     }
   const int nr = static_cast<int>(rows.size());
   double mu = std::max(mu_, c_.lpNorm<Eigen::Infinity>());
+  // The proximity term's weight follows the phase's own barrier parameter, as Ipopt's
+  // (RestoIpoptNLP::Eta(mu) = resto_proximity_weight sqrt(mu), mu the current one); with the
+  // original problem's mu instead the phase's first step on the short jump was another.
+  auto zeta = [&mu] { return std::sqrt(mu); };
   VectorXd pp(nr), nn(nr), zp(nr), zn(nr);
   for (int r = 0; r < nr; ++r) {
     initial_pn(c_[rows[z(r)]], mu, rho, pp[r], nn[r]);
@@ -122,9 +137,9 @@ Method::Resto Method::restoration() {
     return t;
   };
   auto phi_r = [&](const VectorXd& x, const VectorXd& s, const VectorXd& p, const VectorXd& n) {
-    double v = bound_barrier(
-        rho * (p.sum() + n.sum()) + 0.5 * zeta * (dr2.array() * (x - x_ref).array().square()).sum(),
-        x, s, mu);
+    double v = bound_barrier(rho * (p.sum() + n.sum()) +
+                                 0.5 * zeta() * (dr2.array() * (x - x_ref).array().square()).sum(),
+                             x, s, mu);
     v -= mu * (p.array().log().sum() + n.array().log().sum());
     return v;
   };
@@ -135,11 +150,18 @@ Method::Resto Method::restoration() {
   std::swap(original_filter, filter_);
   const double orig_theta_max = theta_max_, orig_theta_min = theta_min_;
   const double orig_mu = mu_;
+  // The phase has its own delta_w history, starting empty, and the original problem's is kept
+  // for after it: Ipopt's restoration algorithm has its own perturbation handler, initialized
+  // at every phase. (Clearing the original's at the phase's end instead made the short jump's
+  // first correction after its restoration start at 1e-4 where Ipopt's started at a third of
+  // its last value, 2.8, and the two paths parted there.)
+  const double orig_delta_w_last = std::exchange(delta_w_last_, 0.0);
   auto leave = [&](Resto r) {
     std::swap(original_filter, filter_);
     theta_max_ = orig_theta_max;
     theta_min_ = orig_theta_min;
     mu_ = orig_mu;
+    delta_w_last_ = orig_delta_w_last;
     return r;
   };
   // A failed phase says why (the summary prints it).
@@ -169,7 +191,18 @@ Method::Resto Method::restoration() {
       bool in_filter = true;
       for (const auto& [tf, pf] : original_filter.entries)
         if (th >= tf && ph >= pf) in_filter = false;
-      if (in_filter && th <= o_.required_infeasibility_reduction * theta_ref) {
+      // As Ipopt's RestoConvergenceCheck: the max-norm infeasibility reduced by the factor (or
+      // within the tolerances), then acceptable to the original filter and to the point where
+      // the phase started (sufficient decrease of theta or of the barrier objective; Ipopt's
+      // Compare_le, with its 10 eps relative slack).
+      const double kappa = o_.required_infeasibility_reduction;
+      const double inf_pr = c_.size() ? c_.lpNorm<Eigen::Infinity>() : 0.0;
+      const double inf_pr_max =
+          kappa == 0 ? 0.0 : std::max(kappa * inf_pr_ref, std::min(o_.tol, o_.constr_viol_tol));
+      const double slack = 10 * std::numeric_limits<double>::epsilon();
+      const bool to_start = th - (1 - o_.gamma_theta) * theta_ref <= slack * std::abs(theta_ref) ||
+                            (ph - phi_ref) + o_.gamma_phi * theta_ref <= slack * std::abs(phi_ref);
+      if (inf_pr <= inf_pr_max && in_filter && to_start) {
         bound_multipliers_after(x_ref, s_ref, zl0, zu0, vl0, vu0, orig_mu);
         // Ipopt's constr_mult_reset_threshold: the row multipliers start over from a
         // least-squares estimate if it is at most the threshold, else (and by default) from 0;
@@ -179,7 +212,6 @@ Method::Resto Method::restoration() {
           if (!eval_derivatives()) return fail("the derivatives cannot be evaluated");
           least_squares_multipliers(o_.constr_mult_reset_threshold);
         }
-        delta_w_last_ = 0;
         return leave(Resto::done);
       }
     }
@@ -196,35 +228,51 @@ Method::Resto Method::restoration() {
     // Optimality of the restoration problem.
     VectorXd lam = dg_.cwiseProduct(yr), jty(n_);
     map_->jacobian_transpose_times(blocks_, cs(lam), ms(jty));
-    double dual = 0, compl_mu = 0, compl0 = 0;
+    double dual = 0, compl0 = 0;
     for (int j = 0; j < n_; ++j)
       if (!fixed_[z(j)])
-        dual =
-            std::max(dual, std::abs(zeta * dr2[j] * (x_[j] - x_ref[j]) + jty[j] - zl_[j] + zu_[j]));
+        dual = std::max(dual,
+                        std::abs(zeta() * drd[j] * (x_[j] - x_ref[j]) + jty[j] - zl_[j] + zu_[j]));
     for (int j = 0; j < ms_; ++j)
       dual = std::max(dual, std::abs(-yr[slack_row_[z(j)]] - vl_[j] + vu_[j]));
     for (int r = 0; r < nr; ++r) {
       const double yi = yr[rows[z(r)]];
       dual = std::max({dual, std::abs(rho - yi - zp[r]), std::abs(rho + yi - zn[r])});
-      compl_mu = std::max({compl_mu, std::abs(pp[r] * zp[r] - mu), std::abs(nn[r] * zn[r] - mu)});
-      compl0 = std::max({compl0, std::abs(pp[r] * zp[r]), std::abs(nn[r] * zn[r])});
     }
-    auto comp = [&](double gap, double m) {
-      compl_mu = std::max(compl_mu, std::abs(gap * m - mu));
-      compl0 = std::max(compl0, std::abs(gap * m));
+    // Complementarity at a barrier parameter m over every pair (p and n with theirs, the bounds
+    // of x and s), and the multipliers' sum and count for Ipopt's scaling of the error (s_d,
+    // s_c of eq. 5, here over the restoration problem's multipliers, as Ipopt's
+    // calculated quantities of the restoration NLP are).
+    double sum_z = zp.lpNorm<1>() + zn.lpNorm<1>();
+    int n_z = 2 * nr;
+    auto complementarity = [&](double m, bool count) {
+      double cmax = 0;
+      auto comp = [&](double gap, double mult) {
+        cmax = std::max(cmax, std::abs(gap * mult - m));
+        if (count) sum_z += std::abs(mult), ++n_z;
+      };
+      for (int r = 0; r < nr; ++r) {
+        cmax = std::max({cmax, std::abs(pp[r] * zp[r] - m), std::abs(nn[r] * zn[r] - m)});
+      }
+      for (int j = 0; j < n_; ++j) {
+        if (has_l_[z(j)]) comp(x_[j] - xl_[j], zl_[j]);
+        if (has_u_[z(j)]) comp(xu_[j] - x_[j], zu_[j]);
+      }
+      for (int j = 0; j < ms_; ++j) {
+        if (has_sl_[z(j)]) comp(s_slk_[j] - sl_[j], vl_[j]);
+        if (has_su_[z(j)]) comp(su_[j] - s_slk_[j], vu_[j]);
+      }
+      return cmax;
     };
-    for (int j = 0; j < n_; ++j) {
-      if (has_l_[z(j)]) comp(x_[j] - xl_[j], zl_[j]);
-      if (has_u_[z(j)]) comp(xu_[j] - x_[j], zu_[j]);
-    }
-    for (int j = 0; j < ms_; ++j) {
-      if (has_sl_[z(j)]) comp(s_slk_[j] - sl_[j], vl_[j]);
-      if (has_su_[z(j)]) comp(su_[j] - s_slk_[j], vu_[j]);
-    }
+    double compl_mu = complementarity(mu, true);
+    compl0 = complementarity(0, false);
+    const double smax = 100;
+    const double sd = std::max(smax, (yr.lpNorm<1>() + sum_z) / std::max(1, m_ + n_z)) / smax;
+    const double sc = std::max(smax, sum_z / std::max(1, n_z)) / smax;
     VectorXd cr = c_;
     for (int r = 0; r < nr; ++r) cr[rows[z(r)]] -= pp[r] - nn[r];
     const double primal = cr.lpNorm<Eigen::Infinity>();
-    const double e0 = std::max({dual, primal, compl0});
+    const double e0 = std::max({dual / sd, primal, compl0 / sc});
     if (o_.print_level >= 5) {
       char buf[256];
       std::snprintf(buf, sizeof buf, "%4dr %14.7e %7.2e %7.2e %5.1f %7.2e %s %7.2e %7.2e%c%3d\n",
@@ -238,16 +286,15 @@ Method::Resto Method::restoration() {
     if (e0 <= std::max(o_.tol, 1e-8) && theta(c_) > o_.constr_viol_tol)
       return leave(Resto::infeasible);
     // Monotone barrier update of the phase.
-    while (std::max({dual, primal, compl_mu}) <= o_.barrier_tol_factor * mu && mu > o_.mu_min) {
+    while (std::max({dual / sd, primal, compl_mu / sc}) <= o_.barrier_tol_factor * mu &&
+           mu > o_.mu_min) {
       const double next =
           std::max(o_.mu_min, std::min(o_.mu_linear_decrease_factor * mu,
                                        std::pow(mu, o_.mu_superlinear_decrease_power)));
       if (next >= mu) break;
       mu = next;
       reset_filter();
-      compl_mu = 0;
-      for (int r = 0; r < nr; ++r)
-        compl_mu = std::max({compl_mu, std::abs(pp[r] * zp[r] - mu), std::abs(nn[r] * zn[r] - mu)});
+      compl_mu = complementarity(mu, false);
     }
     mu_ = mu;
     // The Newton system, with inertia correction on delta_w.
@@ -262,8 +309,8 @@ Method::Resto Method::restoration() {
     auto build = [&]() {
       build_condensed(true);  // diag = Sigma_x + delta_w, sigma_s_ = Sigma_s + delta_w
       for (int j = 0; j < n_; ++j) {
-        diag_[j] += zeta * dr2[j];
-        double g = zeta * dr2[j] * (x_[j] - x_ref[j]);
+        diag_[j] += zeta() * drd[j];
+        double g = zeta() * drd[j] * (x_[j] - x_ref[j]);
         if (has_l_[z(j)]) g -= mu / (x_[j] - xl_[j]);
         if (has_u_[z(j)]) g += mu / (xu_[j] - x_[j]);
         qp_grad_[j] = g;
@@ -299,7 +346,7 @@ Method::Resto Method::restoration() {
       for (;;) {
         info = build();
         if (info.inertia == stageqp::Inertia::correct) break;
-        delta_w_ *= delta_w_last_ == 0 ? o_.perturb_inc_fact_first : o_.perturb_inc_fact;
+        delta_w_ = raised_delta_w(delta_w_);
         if (delta_w_ > o_.max_hessian_perturbation)
           return fail(
               "no delta_w up to max_hessian_perturbation gives its Newton system the right "

@@ -40,7 +40,7 @@ struct Settings {
       soft_resto_pderror_reduction_factor;
   int max_soft_resto_iters;
   int max_resto_iter;
-  bool resto_relax_dynamics, start_with_resto, resto_second_level;
+  bool resto_relax_dynamics, start_with_resto, resto_second_level, resto_proximity_exact;
   double constr_mult_reset_threshold, bound_mult_reset_threshold;
   // Linear algebra and output.
   std::string kkt_solver;
