@@ -274,10 +274,15 @@ Method::Resto Method::restoration() {
     const double primal = cr.lpNorm<Eigen::Infinity>();
     const double e0 = std::max({dual / sd, primal, compl0 / sc});
     if (o_.print_level >= 5) {
+      char rg[16];  // the delta_w of the step that led here, as the main log's column
+      if (rit > 0 && delta_w_ > 0)
+        std::snprintf(rg, sizeof rg, "%5.1f", std::log10(delta_w_));
+      else
+        std::snprintf(rg, sizeof rg, "    -");
       char buf[256];
       std::snprintf(buf, sizeof buf, "%4dr %14.7e %7.2e %7.2e %5.1f %7.2e %s %7.2e %7.2e%c%3d\n",
                     iter_, f_, violation(), dual, std::log10(mu),
-                    rit > 0 ? dx.lpNorm<Eigen::Infinity>() : 0.0, "    -", alpha_du_, alpha_pr_,
+                    rit > 0 ? dx.lpNorm<Eigen::Infinity>() : 0.0, rg, alpha_du_, alpha_pr_,
                     rit > 0 ? alpha_char_ : ' ', rit > 0 ? ls_trials_ : 0);
       say(buf);
     }
