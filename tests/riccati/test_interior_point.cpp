@@ -55,6 +55,16 @@ std::pair<nlp::Result, nlp::Result> solve_both(nlp::Problem& p, const nlp::Optio
   return {std::move(ip), ric.solve(p)};
 }
 
+// |a - b| / |b| in the 2-norm.
+double rel_diff(const std::vector<double>& a, const std::vector<double>& b) {
+  double num = 0, den = 0;
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    num += std::pow(a[i] - b[i], 2);
+    den += std::pow(b[i], 2);
+  }
+  return std::sqrt(num / den);
+}
+
 double max_diff(const std::vector<double>& a, const std::vector<double>& b) {
   double d = 0;
   for (std::size_t i = 0; i < a.size(); ++i) d = std::max(d, std::abs(a[i] - b[i]));
@@ -368,15 +378,8 @@ TEST_CASE("riccati solver: the restoration phase takes Ipopt's steps", "[riccati
                                 {"resto_proximity_form", form}});
     return ric.solve(l.nlp()).solution.x;
   };
-  auto rel = [&](const std::vector<double>& x) {
-    double num = 0, den = 0;
-    for (std::size_t i = 0; i < x.size(); ++i) {
-      num += std::pow(x[i] - ip.solution.x[i], 2);
-      den += std::pow(ip.solution.x[i], 2);
-    }
-    return std::sqrt(num / den);
-  };
-  const double d311 = rel(riccati_x("ipopt-3.11")), exact = rel(riccati_x("exact"));
+  const double d311 = rel_diff(riccati_x("ipopt-3.11"), ip.solution.x),
+               exact = rel_diff(riccati_x("exact"), ip.solution.x);
   INFO("after ten iterations: ipopt-3.11 form " << d311 << ", exact form " << exact);
   CHECK(d311 <= 1e-8);
   CHECK(exact > 1e-4);  // the other form is another phase (and so a test of the option)
@@ -515,13 +518,9 @@ TEST_CASE("riccati solver: the short jump's first step is Ipopt's", "[riccati][r
   const auto [ip, rc] = solve_both(l.nlp(), o);
   REQUIRE(ip.stats.iterations == 1);
   REQUIRE(rc.stats.iterations == 1);
-  double num = 0, den = 0;
-  for (std::size_t i = 0; i < ip.solution.x.size(); ++i) {
-    num += std::pow(rc.solution.x[i] - ip.solution.x[i], 2);
-    den += std::pow(ip.solution.x[i], 2);
-  }
-  INFO("relative difference after one iteration: " << std::sqrt(num / den));
-  CHECK(std::sqrt(num / den) <= 5e-7);
+  const double d = rel_diff(rc.solution.x, ip.solution.x);
+  INFO("relative difference after one iteration: " << d);
+  CHECK(d <= 5e-7);
 }
 
 TEST_CASE("riccati solver: the short rappelling jump as Ipopt solves it", "[riccati][rappelling]") {

@@ -860,29 +860,37 @@ Method::Errors Method::errors(double mu) {
   e.dual_u = std::max(dual_u, dual) / df_;
   e.primal = c_.lpNorm<Eigen::Infinity>();
   e.viol_u = violation();
-  double cm = 0, c0 = 0;
-  auto comp = [&](double gap, double mult) {
-    cm = std::max(cm, std::abs(gap * mult - mu));
-    c0 = std::max(c0, std::abs(gap * mult));
-  };
   double sum_z = 0;
   int n_z = 0;
+  bound_complementarity(mu, e.compl_mu, e.compl0, sum_z, n_z);
+  e.compl_u = e.compl0 / df_;
+  error_scales(y_.lpNorm<1>(), sum_z, m_, n_z, e.sd, e.sc);
+  return e;
+}
+
+void Method::bound_complementarity(double m, double& c_mu, double& c_0, double& sum_z,
+                                   int& n_z) const {
+  c_mu = 0, c_0 = 0;
+  auto comp = [&](double gap, double mult) {
+    c_mu = std::max(c_mu, std::abs(gap * mult - m));
+    c_0 = std::max(c_0, std::abs(gap * mult));
+    sum_z += std::abs(mult);
+    ++n_z;
+  };
   for (int j = 0; j < n_; ++j) {
-    if (has_l_[z(j)]) comp(x_[j] - xl_[j], zl_[j]), sum_z += std::abs(zl_[j]), ++n_z;
-    if (has_u_[z(j)]) comp(xu_[j] - x_[j], zu_[j]), sum_z += std::abs(zu_[j]), ++n_z;
+    if (has_l_[z(j)]) comp(x_[j] - xl_[j], zl_[j]);
+    if (has_u_[z(j)]) comp(xu_[j] - x_[j], zu_[j]);
   }
   for (int j = 0; j < ms_; ++j) {
-    if (has_sl_[z(j)]) comp(s_slk_[j] - sl_[j], vl_[j]), sum_z += std::abs(vl_[j]), ++n_z;
-    if (has_su_[z(j)]) comp(su_[j] - s_slk_[j], vu_[j]), sum_z += std::abs(vu_[j]), ++n_z;
+    if (has_sl_[z(j)]) comp(s_slk_[j] - sl_[j], vl_[j]);
+    if (has_su_[z(j)]) comp(su_[j] - s_slk_[j], vu_[j]);
   }
-  e.compl_mu = cm;
-  e.compl0 = c0;
-  e.compl_u = c0 / df_;
+}
+
+void Method::error_scales(double sum_y, double sum_z, int n_y, int n_z, double& sd, double& sc) {
   const double smax = 100;
-  const double sum_y = y_.lpNorm<1>();
-  e.sd = std::max(smax, (sum_y + sum_z) / std::max(1, m_ + n_z)) / smax;
-  e.sc = std::max(smax, sum_z / std::max(1, n_z)) / smax;
-  return e;
+  sd = std::max(smax, (sum_y + sum_z) / std::max(1, n_y + n_z)) / smax;
+  sc = std::max(smax, sum_z / std::max(1, n_z)) / smax;
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -908,17 +916,15 @@ Method::Accept Method::acceptable(double theta_t, double phi_t, double alpha) {
   if (switching && theta <= theta_min_)
     ok = armijo;
   else
-    ok = compare_le(theta_t, (1 - o_.gamma_theta) * theta, theta) ||
-         compare_le(phi_t - phi, -o_.gamma_phi * theta, phi);
+    ok = sufficient_decrease(theta_t, phi_t, theta, phi);
   if (!ok) {
     filter_.last_reject = false;
     return Accept::no;
   }
-  for (const auto& [tf, pf] : filter_.entries)
-    if (theta_t >= tf && phi_t >= pf) {
-      filter_.last_reject = true;
-      return Accept::no;
-    }
+  if (!filter_.accepts(theta_t, phi_t)) {
+    filter_.last_reject = true;
+    return Accept::no;
+  }
   if (o_.max_filter_resets > 0) {
     if (!filter_.last_reject) {
       filter_.rejections = 0;
@@ -933,6 +939,11 @@ Method::Accept Method::acceptable(double theta_t, double phi_t, double alpha) {
   }
   filter_.last_reject = false;
   return switching && armijo ? Accept::f_type : Accept::h_type;
+}
+
+bool Method::sufficient_decrease(double theta_t, double phi_t, double theta, double phi) const {
+  return compare_le(theta_t, (1 - o_.gamma_theta) * theta, theta) ||
+         compare_le(phi_t - phi, -o_.gamma_phi * theta, phi);
 }
 
 void Method::reset_filter() {

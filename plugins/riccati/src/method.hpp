@@ -83,6 +83,11 @@ class Method {
     double e(double mu_compl) const { return std::max({dual / sd, primal, mu_compl / sc}); }
   };
   Errors errors(double mu);
+  // The bound pairs of x and s at barrier parameter m: the largest |gap mult - m| and
+  // |gap mult|; their multipliers added to sum_z and counted in n_z (for error_scales).
+  void bound_complementarity(double m, double& c_mu, double& c_0, double& sum_z, int& n_z) const;
+  // Ipopt's s_d and s_c (eq. 5) from the multipliers' sums and counts.
+  static void error_scales(double sum_y, double sum_z, int n_y, int n_z, double& sd, double& sc);
   double violation() const;  // of the original rows and bounds, unscaled (the log's inf_pr)
   // ---- step ----
   bool direction();
@@ -109,6 +114,8 @@ class Method {
   enum class Accept { no, f_type, h_type };
   // Also Ipopt's filter reset heuristic, so not const: every trial check counts.
   Accept acceptable(double theta_t, double phi_t, double alpha);
+  // Ipopt's sufficient decrease of theta or phi against a reference point (theta, phi).
+  bool sufficient_decrease(double theta_t, double phi_t, double theta, double phi) const;
   void reset_filter();  // empty, and the heuristic's count with it (Ipopt's acceptor Reset)
   bool line_search();
   // Ipopt's soft restoration phase (BacktrackingLineSearch::TrySoftRestoStep).
@@ -230,6 +237,12 @@ class Method {
     std::vector<std::pair<double, double>> entries;
     bool last_reject = false;
     int rejections = 0;
+    // (theta, phi) is not dominated by an entry.
+    bool accepts(double theta, double phi) const {
+      for (const auto& [tf, pf] : entries)
+        if (theta >= tf && phi >= pf) return false;
+      return true;
+    }
   };
   Filter filter_;
   double theta_max_ = inf, theta_min_ = 0;

@@ -23,7 +23,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <limits>
 #include <string>
 #include <utility>
 
@@ -188,21 +187,15 @@ Method::Resto Method::restoration() {
       mu_ = orig_mu;
       const double ph = barrier(f_, x_, s_slk_);
       mu_ = mu;
-      bool in_filter = true;
-      for (const auto& [tf, pf] : original_filter.entries)
-        if (th >= tf && ph >= pf) in_filter = false;
       // As Ipopt's RestoConvergenceCheck: the max-norm infeasibility reduced by the factor (or
       // within the tolerances), then acceptable to the original filter and to the point where
-      // the phase started (sufficient decrease of theta or of the barrier objective; Ipopt's
-      // Compare_le, with its 10 eps relative slack).
+      // the phase started (sufficient decrease of theta or of the barrier objective).
       const double kappa = o_.required_infeasibility_reduction;
       const double inf_pr = c_.size() ? c_.lpNorm<Eigen::Infinity>() : 0.0;
       const double inf_pr_max =
           kappa == 0 ? 0.0 : std::max(kappa * inf_pr_ref, std::min(o_.tol, o_.constr_viol_tol));
-      const double slack = 10 * std::numeric_limits<double>::epsilon();
-      const bool to_start = th - (1 - o_.gamma_theta) * theta_ref <= slack * std::abs(theta_ref) ||
-                            (ph - phi_ref) + o_.gamma_phi * theta_ref <= slack * std::abs(phi_ref);
-      if (inf_pr <= inf_pr_max && in_filter && to_start) {
+      if (inf_pr <= inf_pr_max && original_filter.accepts(th, ph) &&
+          sufficient_decrease(th, ph, theta_ref, phi_ref)) {
         bound_multipliers_after(x_ref, s_ref, zl0, zu0, vl0, vu0, orig_mu);
         // Ipopt's constr_mult_reset_threshold: the row multipliers start over from a
         // least-squares estimate if it is at most the threshold, else (and by default) from 0;
@@ -240,35 +233,22 @@ Method::Resto Method::restoration() {
       dual = std::max({dual, std::abs(rho - yi - zp[r]), std::abs(rho + yi - zn[r])});
     }
     // Complementarity at a barrier parameter m over every pair (p and n with theirs, the bounds
-    // of x and s), and the multipliers' sum and count for Ipopt's scaling of the error (s_d,
-    // s_c of eq. 5, here over the restoration problem's multipliers, as Ipopt's
-    // calculated quantities of the restoration NLP are).
-    double sum_z = zp.lpNorm<1>() + zn.lpNorm<1>();
-    int n_z = 2 * nr;
-    auto complementarity = [&](double m, bool count) {
-      double cmax = 0;
-      auto comp = [&](double gap, double mult) {
-        cmax = std::max(cmax, std::abs(gap * mult - m));
-        if (count) sum_z += std::abs(mult), ++n_z;
-      };
+    // of x and s), and Ipopt's scaling of the error (s_d, s_c of eq. 5) over the restoration
+    // problem's multipliers, as Ipopt's calculated quantities of the restoration NLP are.
+    auto complementarity = [&](double m, double& c_mu, double& c_0, double& sum_z, int& n_z) {
+      sum_z = zp.lpNorm<1>() + zn.lpNorm<1>();
+      n_z = 2 * nr;
+      bound_complementarity(m, c_mu, c_0, sum_z, n_z);
       for (int r = 0; r < nr; ++r) {
-        cmax = std::max({cmax, std::abs(pp[r] * zp[r] - m), std::abs(nn[r] * zn[r] - m)});
+        c_mu = std::max({c_mu, std::abs(pp[r] * zp[r] - m), std::abs(nn[r] * zn[r] - m)});
+        c_0 = std::max({c_0, std::abs(pp[r] * zp[r]), std::abs(nn[r] * zn[r])});
       }
-      for (int j = 0; j < n_; ++j) {
-        if (has_l_[z(j)]) comp(x_[j] - xl_[j], zl_[j]);
-        if (has_u_[z(j)]) comp(xu_[j] - x_[j], zu_[j]);
-      }
-      for (int j = 0; j < ms_; ++j) {
-        if (has_sl_[z(j)]) comp(s_slk_[j] - sl_[j], vl_[j]);
-        if (has_su_[z(j)]) comp(su_[j] - s_slk_[j], vu_[j]);
-      }
-      return cmax;
     };
-    double compl_mu = complementarity(mu, true);
-    compl0 = complementarity(0, false);
-    const double smax = 100;
-    const double sd = std::max(smax, (yr.lpNorm<1>() + sum_z) / std::max(1, m_ + n_z)) / smax;
-    const double sc = std::max(smax, sum_z / std::max(1, n_z)) / smax;
+    double compl_mu = 0, sum_z = 0;
+    int n_z = 0;
+    complementarity(mu, compl_mu, compl0, sum_z, n_z);
+    double sd = 1, sc = 1;
+    error_scales(yr.lpNorm<1>(), sum_z, m_, n_z, sd, sc);
     VectorXd cr = c_;
     for (int r = 0; r < nr; ++r) cr[rows[z(r)]] -= pp[r] - nn[r];
     const double primal = cr.lpNorm<Eigen::Infinity>();
@@ -299,7 +279,9 @@ Method::Resto Method::restoration() {
       if (next >= mu) break;
       mu = next;
       reset_filter();
-      compl_mu = complementarity(mu, false);
+      double c0 = 0, sz = 0;
+      int nz = 0;
+      complementarity(mu, compl_mu, c0, sz, nz);
     }
     mu_ = mu;
     // The Newton system, with inertia correction on delta_w.
