@@ -7,6 +7,7 @@ belay_add_library(stageqp
     src/dense.cpp
     src/riccati.cpp
     src/small_gemm.cpp
+    src/gmres.cpp
   PUBLIC_DEPS Eigen3::Eigen)
 
 # libxsmm's code generator (Debian's libxsmm-dev: static libraries only) for the recursion's

@@ -128,22 +128,39 @@ TEST_CASE("riccati solver: B1 cart-pole as Ipopt solves it", "[riccati][B1]") {
   compare_with_ipopt("benchmarks/problems/cart_pole.yaml");
 }
 
-TEST_CASE("riccati solver: B1 at N = 3200, its final state a border of the recursion",
+TEST_CASE("riccati solver: B1 at N = 3200, its final state a border or refined",
           "[riccati][B1][border]") {
   // Pushed back through the dynamics, the cart-pole's fixed final state is eliminated through
-  // pivots of order dt^3 and the multipliers lose digits: the last iterations then stall on the
-  // dual infeasibility (28 iterations to the acceptable level against Ipopt's 14 to tol). As a
-  // border (what terminal_rows: auto chooses here) the iterates are Ipopt's.
+  // pivots of order dt^3 and the multipliers lose digits: without refinement the last
+  // iterations stall on the dual infeasibility (28 iterations to the acceptable level against
+  // Ipopt's 14 to tol). As a border (what terminal_rows: auto chooses here) the iterates are
+  // Ipopt's without refinement; pushed back, refinement (either method) gives them back.
   const std::vector<std::string> n3200 = {"horizon.intervals=3200"};
   const nlp::Result border = compare_with_ipopt("benchmarks/problems/cart_pole.yaml", n3200);
   Loaded l = load("benchmarks/problems/cart_pole.yaml", n3200);
-  const nlp::Result push = solve_riccati(l.nlp(), {{"terminal_rows", std::string("push")}});
-  INFO("border " << border.stats.iterations << " it, push " << push.stats.iterations << " it");
+  const nlp::OptionMap unrefined{{"max_refinement_steps", 0L}};
+  const nlp::Result border_raw = solve_riccati(l.nlp(), unrefined);
+  nlp::OptionMap push_raw_o = unrefined;
+  push_raw_o["terminal_rows"] = std::string("push");
+  const nlp::Result push_raw = solve_riccati(l.nlp(), push_raw_o);
+  INFO("border " << border.stats.iterations << " it (unrefined " << border_raw.stats.iterations
+                 << "), push unrefined " << push_raw.stats.iterations << " it");
   CHECK(border.stats.status == "Solve_Succeeded");
-  CHECK(push.stats.status != "Maximum_Iterations_Exceeded");  // it gets there, late
-  CHECK(std::abs(push.stats.objective - border.stats.objective) <=
+  CHECK(border_raw.stats.iterations == border.stats.iterations);
+  CHECK(push_raw.stats.status != "Maximum_Iterations_Exceeded");  // it gets there, late
+  CHECK(std::abs(push_raw.stats.objective - border.stats.objective) <=
         1e-6 * std::abs(border.stats.objective));
-  CHECK(push.stats.iterations >= border.stats.iterations + 5);
+  CHECK(push_raw.stats.iterations >= border.stats.iterations + 5);
+  for (const char* method : {"gmres", "richardson"}) {
+    const nlp::Result push = solve_riccati(l.nlp(), {{"terminal_rows", std::string("push")},
+                                                     {"refinement_method", std::string(method)}});
+    INFO("push, refinement_method " << method << ": " << push.stats.status << " "
+                                    << push.stats.iterations << " it");
+    CHECK(push.stats.status == "Solve_Succeeded");
+    CHECK(push.stats.iterations == border.stats.iterations);
+    CHECK(std::abs(push.stats.objective - border.stats.objective) <=
+          1e-9 * std::abs(border.stats.objective));
+  }
 }
 
 TEST_CASE(
@@ -202,40 +219,25 @@ TEST_CASE("riccati solver: a coarser refinement_tol keeps Ipopt's iterates",
           Catch::Contains("larger than max_refinement_steps (2)"));
 }
 
-TEST_CASE("riccati solver: refinement that keeps being rejected is tried less often",
+TEST_CASE("riccati solver: both refinement methods keep Ipopt's iterates",
           "[riccati][refinement]") {
-  // A rejected refinement step means the factorization's inverse is too far from the system's:
-  // the other solves with that factorization skip refinement, and after three factorizations in
-  // a row rejected it, only every refinement_trial_interval-th one tries again (1: every one).
-  // B1's solves are refined to round-off, where further steps are rejected.
-  auto skipped = [](const nlp::OptionMap& extra, nlp::Result& out) {
-    Loaded l = load("benchmarks/problems/cart_pole.yaml");
-    nlp::OptionMap o{{"tol", 1e-8}, {"print_level", 5L}};
-    for (auto& [k, v] : extra) o[k] = v;
-    riccati::InteriorPoint s(o);
-    std::string log;
-    s.set_log_sink([&](std::string_view t) { log += t; });
-    out = s.solve(l.nlp());
-    // The summary's account of the KKT solves' share.
-    CHECK(log.find("Newton systems: ") != std::string::npos);
-    CHECK(log.find("ms per iteration together") != std::string::npos);
-    const std::string key = "recent factorizations: ";
-    const auto at = log.find(key);
-    return at == std::string::npos ? 0 : std::stoi(log.substr(at + key.size()));
-  };
-  nlp::Result every, sparse;
-  const int n_every = skipped({{"refinement_trial_interval", 1L}}, every);
-  const int n_sparse = skipped({}, sparse);
-  INFO("solves not refined: " << n_sparse << " by default, " << n_every << " with interval 1");
-  CHECK(n_sparse > n_every);
-  CHECK(n_every > 0);  // within a factorization
-  CHECK(sparse.stats.status == "Solve_Succeeded");
-  CHECK(sparse.stats.iterations == every.stats.iterations);
-  CHECK(std::abs(sparse.stats.objective - every.stats.objective) <=
-        1e-10 * std::abs(every.stats.objective));
-  CHECK(max_diff(sparse.solution.x, every.solution.x) <= 1e-8);
-  riccati::InteriorPoint s;
-  CHECK_THROWS_AS(s.set_option("refinement_trial_interval", 0L), nlp::OptionError);
+  // GMRES (the default) and Ipopt's iterative refinement correct the same solves; where the
+  // factorization is accurate both reach round-off and the path is Ipopt's. The summary counts
+  // GMRES's solves, and an unknown method is refused.
+  const std::string method = GENERATE(std::string("gmres"), std::string("richardson"));
+  INFO("refinement_method: " << method);
+  const nlp::OptionMap m{{"refinement_method", method}};
+  compare_with_ipopt("benchmarks/problems/cart_pole_n25.yaml", {}, m);
+  compare_with_ipopt("benchmarks/problems/hanging_chain_n4.yaml", {}, m);
+  compare_with_ipopt("benchmarks/problems/brachistochrone.yaml", {}, m);
+  Loaded l = load("benchmarks/problems/cart_pole.yaml");
+  riccati::InteriorPoint s({{"print_level", 5L}, {"refinement_method", method}});
+  std::string log;
+  s.set_log_sink([&](std::string_view text) { log += text; });
+  CHECK(s.solve(l.nlp()).stats.status == "Solve_Succeeded");
+  CHECK(log.find("Newton systems: ") != std::string::npos);
+  CHECK((log.find("Refinement by GMRES: ") != std::string::npos) == (method == "gmres"));
+  CHECK_THROWS_AS(s.set_option("refinement_method", std::string("cg")), nlp::OptionError);
 }
 
 TEST_CASE("riccati solver: equality rows as an augmented penalty take Ipopt's iterates",
@@ -252,31 +254,38 @@ TEST_CASE("riccati solver: equality rows as an augmented penalty take Ipopt's it
   compare_with_ipopt("benchmarks/problems/hanging_chain_n4.yaml", {}, aug);
 }
 
-TEST_CASE("riccati solver: augmented rows solve the climb's first Newton system accurately",
+TEST_CASE("riccati solver: the climb's first Newton system solved as Ipopt's",
           "[riccati][augmented][rappelling]") {
   // The climb's first Newton system has rows whose control parts are small against their state
-  // parts; the recursion's rank decisions leave it a relative residual of 0.27 (docs/riccati.md),
-  // and its first iterate is 1.3e-2 away from Ipopt's (measured). The augmented rows need no rank
-  // decision: 5e-4 away, the rest being the two solvers' rounding at a step of 4.65e-2.
+  // parts: the recursion's rank decisions push them back, so the factorization is that of a
+  // nearby matrix. Unrefined its first iterate is 4.5e-3 from Ipopt's; refined (either method,
+  // 5e-12 measured) the hard rows' first iterate is Ipopt's to round-off. The
+  // augmented rows need no rank decision and come within 2e-3 (their rounding at a step of
+  // 4.65e-2; measured 5e-4).
   auto first_iterate = [](nlp::Solver& s) {
     Loaded l = load("examples/rappelling/climb_improved.yaml");
     return s.solve(l.nlp()).solution.x;
   };
   const nlp::OptionMap one{{"max_iter", 1L}, {"print_level", 0L}};
   ipopt::IpoptSolver ipopt(one);
-  riccati::InteriorPoint hard(one);
-  const std::vector<double> xi = first_iterate(ipopt), xh = first_iterate(hard);
-  const double d_hard = max_diff(xh, xi);
-  for (const char* mode : {"augmented", "auto"}) {
+  const std::vector<double> xi = first_iterate(ipopt);
+  auto distance = [&](const std::string& key, const nlp::OptionValue& value) {
     nlp::OptionMap o = one;
-    o["equality_rows"] = std::string(mode);
-    riccati::InteriorPoint aug(o);
-    const double d_aug = max_diff(first_iterate(aug), xi);
-    INFO("equality_rows: " << mode << "; first iterate's distance to Ipopt's: hard " << d_hard
-                           << ", augmented " << d_aug);
-    CHECK(d_aug <= 2e-3);
-    CHECK(d_aug <= 0.2 * d_hard);
-  }
+    o[key] = value;
+    riccati::InteriorPoint s(o);
+    return max_diff(first_iterate(s), xi);
+  };
+  const double d_gmres = distance("refinement_method", std::string("gmres"));
+  const double d_richardson = distance("refinement_method", std::string("richardson"));
+  const double d_aug = distance("equality_rows", std::string("augmented"));
+  const double d_raw = distance("max_refinement_steps", 0L);
+  INFO("first iterate's distance to Ipopt's: gmres " << d_gmres << ", richardson " << d_richardson
+                                                     << ", augmented " << d_aug << ", unrefined "
+                                                     << d_raw);
+  CHECK(d_gmres <= 1e-9);
+  CHECK(d_richardson <= 1e-9);
+  CHECK(d_aug <= 2e-3);
+  CHECK(d_raw >= 1e-3);  // the refinement is what makes the difference
 }
 
 TEST_CASE("riccati solver: a tolerance it cannot reach ends at an acceptable point, as Ipopt's",

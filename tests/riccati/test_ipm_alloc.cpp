@@ -71,9 +71,11 @@ TEST_CASE("the allocation counter sees the solver's setup", "[riccati][alloc]") 
 TEST_CASE("riccati solver: iterations do not allocate", "[riccati][alloc]") {
   // B1 (a fixed final state as the recursion's border), B3 (a free horizon: a global parameter;
   // a finer rank_tol tried after a residual), B4 (inequality rows condensed with slacks), the
-  // short rappelling jump (stage rows pushed back, inertia corrections, second-order
-  // corrections), and the first 60 iterations of the full jump (the watchdog at iteration 35;
-  // its first restoration phase, which makes that phase's Newton system, comes at 82).
+  // short rappelling jump's first 45 iterations (stage rows pushed back, inertia corrections,
+  // second-order corrections; GMRES refinement), and the first 60 iterations of the full jump
+  // (the watchdog at iteration 35). Not a restoration phase: entering one makes the phase's
+  // vectors, and the first one its Newton system (the short jump's comes at 47, the jump's at
+  // 82).
   struct Case {
     const char* file;
     nlp::OptionMap options;
@@ -83,7 +85,7 @@ TEST_CASE("riccati solver: iterations do not allocate", "[riccati][alloc]") {
   for (const Case& c : {Case{"benchmarks/problems/cart_pole_n25.yaml", {}, true},
                         Case{"benchmarks/problems/brachistochrone.yaml", {}, true},
                         Case{"benchmarks/problems/hanging_chain.yaml", {}, true},
-                        Case{"tests/cli/data/mini_jump_improved.yaml", {}, true},
+                        Case{"tests/cli/data/mini_jump_improved.yaml", {{"max_iter", 45L}}, false},
                         Case{"examples/rappelling/jump_improved.yaml", jump, false}}) {
     nlp::Result r;
     const std::vector<long> per = allocations_per_iteration(c.file, r, c.options);

@@ -9,6 +9,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "belay/stageqp/gmres.hpp"
 #include "belay/stageqp/riccati.hpp"
 #include "random_qp.hpp"
 // Last: its malloc replacements must follow the system headers' declarations (mm_malloc.h).
@@ -123,4 +124,32 @@ TEST_CASE("RiccatiSolver::factor does not allocate when it fails either", "[stag
   CHECK(info.inertia == Inertia::not_positive_definite);
   CHECK(info.stage >= 0);
   CHECK(std::string(info.notes).find("riccati: stage " + std::to_string(info.stage) + ": ") == 0);
+}
+
+TEST_CASE("GmresRefiner::refine does not allocate", "[stageqp][alloc]") {
+  // A factorization of a nearby matrix (stage 3's Hessian changed), so that every refine() runs
+  // a full Krylov cycle and restarts; with a border and p.
+  StageQp qp = random_qp(uniform_dims(8, 4, 2, 1, 2), 1, 13);
+  StageQp near = qp;
+  std::mt19937 rng(14);
+  const Eigen::MatrixXd M = stageqp_test::random_matrix(rng, static_cast<int>(near[3].H.rows()),
+                                                        static_cast<int>(near[3].H.rows()));
+  near[3].H += 30.0 * M * M.transpose();  // full rank: GMRES needs many steps
+  RiccatiSolver solver(near);
+  REQUIRE(solver.factor(near).inertia == Inertia::correct);
+  GmresRefiner gmres(qp, 3);
+  QpSolution s = make_solution(qp);
+  solver.solve(qp, s);
+  QpSolution start = s;
+  gmres.refine(qp, solver, s, 1e-14, 7);  // first call: the residual scratch of this thread
+  GmresRefiner::Outcome o;
+  const long n = count([&] {
+    for (int rep = 0; rep < 3; ++rep) {
+      s = start;
+      o = gmres.refine(qp, solver, s, 1e-14, 7);
+    }
+  });
+  CHECK(n == 0);
+  CHECK(o.solves == 7);  // the budget, over three cycles
+  CHECK(o.residual < o.initial);
 }

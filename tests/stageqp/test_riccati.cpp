@@ -564,14 +564,14 @@ TEST_CASE("RiccatiOptions: rank_tol decides which rows have rank in u, pivot_tol
   CHECK(blunt.control_rank(2) == 0);
   CHECK(blunt.pushed_rows(2) == 1);
 
-  // Two controls that enter nothing, with curvature [1 1; 1 1 + 1e-15]: the second pivot is
-  // 1e-15 of its diagonal (1.1e-15 in floating point), zero to the default pivot_tol 1e-14,
-  // positive to pivot_tol = 0.
+  // Two controls that enter nothing, with curvature [1 1; 1 1 + 5e-16]: the second pivot is
+  // 4.4e-16 of its diagonal in floating point (2 eps), zero to the default pivot_tol (5e-16 per
+  // elimination step, 1e-15 at the second pivot), positive to pivot_tol = 0.
   qp = random_qp(uniform_dims(3, 3, 2, 0, 0), 0, 96);
   qp[2].H.middleRows(3, 2).setZero();
   qp[2].H.middleCols(3, 2).setZero();
   qp[2].H.block(3, 3, 2, 2).setOnes();
-  qp[2].H(4, 4) += 1e-15;
+  qp[2].H(4, 4) += 5e-16;
   qp[2].B.setZero();
   RiccatiSolver strict(qp);
   const FactorInfo fs = strict.factor(qp);
@@ -586,19 +586,19 @@ TEST_CASE("RiccatiOptions: rank_tol decides which rows have rank in u, pivot_tol
 TEST_CASE("RiccatiOptions: lu_pivot_threshold keeps a control at its bound a free coordinate",
           "[stageqp][riccati]") {
   // Stage 1: one row 2 u_0 + u_1 + u_2 + (x part) = g, and u_0 pressed against a bound (a barrier
-  // term of 1e16 on its diagonal, as at the end of a solve). Eliminating u_0 through the row (its
-  // entry is the largest) puts 1e16/4 into every entry of the reduced Hessian of (u_1, u_2), whose
-  // second pivot, O(1), is then the difference of 2.5e15-sized terms (1e-15 of its diagonal, below
-  // pivot_tol): the inertia test fails on a convex QP. Pivoting on u_1 (the largest entry over
-  // sqrt(curvature) among those of at least lu_pivot_threshold of the largest) leaves the 1e16 on
-  // u_0's own diagonal.
+  // term of 1e17 on its diagonal, as at the end of a solve). Eliminating u_0 through the row (its
+  // entry is the largest) puts 1e17/4 into every entry of the reduced Hessian of (u_1, u_2), whose
+  // second pivot, O(1), is then the difference of 2.5e16-sized terms (4e-17 of its diagonal, below
+  // its round-off and pivot_tol): the inertia test fails on a convex QP. Pivoting on u_1 (the
+  // largest entry over sqrt(curvature) among those of at least lu_pivot_threshold of the largest)
+  // leaves the 1e16 on u_0's own diagonal.
   auto dims = uniform_dims(3, 3, 3, 0, 0);
   dims[1].ng = 1;
   StageQp qp = random_qp(dims, 0, 98);
   qp[1].G(0, 3) = 2.0;
   qp[1].G(0, 4) = 1.0;
   qp[1].G(0, 5) = 1.0;
-  qp[1].H(3, 3) += 1e16;
+  qp[1].H(3, 3) += 1e17;
   RiccatiOptions magnitude;
   magnitude.lu_pivot_threshold = 1;
   RiccatiSolver largest(qp, magnitude);
@@ -617,7 +617,7 @@ TEST_CASE("RiccatiOptions: lu_pivot_threshold keeps a control at its bound a fre
   CHECK(kkt_residual(qp, sw) < 1e-9 * scale);
   // And against the dense solver where its eigenvalue test can judge (bound term 1e4): the
   // weighted choice gives the same solution as the magnitude choice and as dense.
-  qp[1].H(3, 3) -= 1e16 - 1e4;
+  qp[1].H(3, 3) -= 1e17 - 1e4;
   RiccatiSolver largest4(qp, magnitude);
   REQUIRE(largest4.factor(qp).inertia == Inertia::correct);
   check_against_dense(qp, 99);
@@ -721,4 +721,30 @@ TEST_CASE("Both solvers' tests are independent of the variables' scales", "[stag
     CHECK((sx[i].cwiseProduct(b.x[i]) - a.x[i]).norm() < tol);
     CHECK((sx[i].cwiseProduct(c.x[i]) - a.x[i]).norm() < tol);
   }
+}
+
+TEST_CASE("RiccatiSolver::solve reads only the right-hand side of the QP it is given",
+          "[stageqp][riccati]") {
+  // Iterative refinement passes its residuals in a QP whose matrices are not set (all zero):
+  // the solve must take the dynamics and the border rows from the factorization. Every path:
+  // rows or none, a border or none, p or none.
+  const int np = GENERATE(0, 1);
+  const int ng = GENERATE(0, 1);
+  const int ng_last = GENERATE(0, 2);
+  const auto dims = uniform_dims(10, 5, 3, ng, ng_last);
+  StageQp qp = random_qp(dims, np, 8);
+  RiccatiSolver solver(qp);
+  REQUIRE(solver.factor(qp).inertia == Inertia::correct);
+  REQUIRE(solver.bordered_rows() == ng_last);
+  StageQp vectors_only(dims, np);
+  for (int k = 0; k < qp.n_stages(); ++k) {
+    vectors_only[k].h = qp[k].h;
+    vectors_only[k].b = qp[k].b;
+    vectors_only[k].g = qp[k].g;
+  }
+  QpSolution s = make_solution(qp), t = make_solution(qp);
+  solver.solve(qp, s);
+  solver.solve(vectors_only, t);
+  CHECK(kkt_residual(qp, t) < 1e-11);
+  CHECK(rel_diff(t, s) == 0.0);  // the same operations on the same numbers
 }

@@ -33,13 +33,16 @@ template <class Tri, class B>
 void solve_in_place(const Tri& tri, B&& b) {
   if (b.size() > 0) tri.solveInPlace(b);
 }
+// The sweeps read the dynamics from the factorization's copy F = [A B P] (Step::F), not from the
+// QP they are given: solve() takes only a right-hand side from it.
+//
 // The backward sweeps' step through the dynamics: with v = the next stage's cost-to-go vector
 // (P_{k+1} b~ + p_{k+1}), r += B'v and q~ += A~'v.
-template <class V, class R, class Qv>
-void pull_back(const QpStage& q, const V& v, int nx1, int nx, int np, R& r, Qv& qv) {
-  r.noalias() += q.B.transpose() * v.head(nx1);
-  qv.head(nx).noalias() += q.A.transpose() * v.head(nx1);
-  qv.tail(np).noalias() += q.P.transpose() * v.head(nx1);
+template <class F, class V, class R, class Qv>
+void pull_back(const F& f, const V& v, int nx1, int nx, int nu, int np, R& r, Qv& qv) {
+  r.noalias() += f.middleCols(nx, nu).transpose() * v.head(nx1);
+  qv.head(nx).noalias() += f.leftCols(nx).transpose() * v.head(nx1);
+  qv.tail(np).noalias() += f.rightCols(np).transpose() * v.head(nx1);
   qv.tail(np) += v.tail(np);
 }
 
@@ -58,11 +61,11 @@ void add_row_xt(const QpStage& q, int i, int nx, int np, double a, V& v) {
 }
 
 // The forward sweeps' step: x1 (holding b, or zero) += A x + B u + P p; p carried along.
-template <class X1, class Xt, class U, class Xt1>
-void push_forward(const QpStage& q, const Xt& xt, const U& u, int nx, int np, X1& x1, Xt1& xt1) {
-  x1.noalias() += q.A * xt.head(nx);
-  x1.noalias() += q.B * u;
-  x1.noalias() += q.P * xt.tail(np);
+template <class F, class X1, class Xt, class U, class Xt1>
+void push_forward(const F& f, const Xt& xt, const U& u, int nx, int nu, int np, X1& x1, Xt1& xt1) {
+  x1.noalias() += f.leftCols(nx) * xt.head(nx);
+  x1.noalias() += f.middleCols(nx, nu) * u;
+  x1.noalias() += f.rightCols(np) * xt.tail(np);
   xt1.tail(np) = xt.tail(np);
 }
 }  // namespace
@@ -105,7 +108,10 @@ struct RiccatiSolver::Step {
   // pushed rows Γ x~ + γ = 0 (Γ = the last rows of E's x part, γ = the last entries of dt).
   MatrixXd P;
   VectorXd pv, xt, u, eta;  // eta: the multipliers of the pushed rows
-  VectorXd hb;              // solve(): the border rows' G' nu on x~ (their stage's addition to h)
+  // [A B P] of the factored QP: solve() reads only the right-hand side of the QP it is given
+  // (iterative refinement passes residuals in a QP whose matrices are not set).
+  MatrixXd F;
+  VectorXd hb;  // solve(): the border rows' G' nu on x~ (their stage's addition to h)
 
   void size(int nv_, int nx_, int mmax_) {
     nv = nv_, nx = nx_, mmax = mmax_;
@@ -263,8 +269,10 @@ struct RiccatiSolver::Step {
     return false;
   }
 
-  // In-place Cholesky of the lower triangle of C's leading n x n block; false on a pivot
-  // <= pivot_tol * (its own diagonal entry before elimination). Relative to its own entry, not
+  // In-place Cholesky of the lower triangle of C's leading n x n block; false on a pivot j
+  // (from 0) <= pivot_tol * (j + 1) * (its own diagonal entry before elimination): the j-th
+  // pivot is that entry less j squares, and its round-off grows with j (Higham, Accuracy and
+  // Stability of Numerical Algorithms, 2nd ed., Thm. 10.3). Relative to its own entry, not
   // to the largest: near the end of a solve the barrier terms of nearly active bounds make some
   // diagonal entries 1e10 times the others, and those rows say nothing about the rest.
   bool cholesky(int n, double pivot_tol) {
@@ -275,7 +283,7 @@ struct RiccatiSolver::Step {
         C.col(j).segment(j, n - j).noalias() -=
             C.block(j, 0, n - j, j) * C.row(j).head(j).transpose();
       const double djj = C(j, j);
-      if (!(djj > pivot_tol * std::abs(orig)) || !(djj > 0)) {
+      if (!(djj > pivot_tol * (j + 1) * std::abs(orig)) || !(djj > 0)) {
         bad_pivot = j, bad_value = djj, bad_diag = orig;  // for the failure's notes
         return false;
       }
@@ -435,6 +443,7 @@ struct RiccatiSolver::Work {
   // The border (the last stage's rows, weak state rows): S = C' dw/dnu over its lanes, the
   // Cholesky of -S (in `schur`'s C), and nu.
   MatrixXd SK;
+  MatrixXd lane_rows;  // each lane's row coefficients on x~ = [x; p], copied by factor()
   Step schur;
   VectorXd nuK;
   VectorXd sel;    // select_border()'s products of a row with the stage before's A and B
@@ -477,6 +486,7 @@ RiccatiSolver::RiccatiSolver(std::vector<StageDims> dims, int np, RiccatiOptions
     s.u = VectorXd::Zero(d.nu);
     s.eta = VectorXd::Zero(nxt);
     s.hb = VectorXd::Zero(nxt);
+    s.F = MatrixXd::Zero(nxt1 > 0 ? nxt1 - np_ : 0, d.nx + d.nu + np_);
     mx = std::max(mx, nxt);
     mu = std::max(mu, d.nu);
   }
@@ -508,6 +518,7 @@ RiccatiSolver::RiccatiSolver(std::vector<StageDims> dims, int np, RiccatiOptions
   w.SK = MatrixXd::Zero(L, L);
   w.schur.size(L, 0, 0);
   w.nuK = VectorXd::Zero(L);
+  w.lane_rows = MatrixXd::Zero(L, std::max(mx, 1));
   w.sel = VectorXd::Zero(std::max(std::max(mx, mu), 1));
   int ngmax = 1;
   for (const StageDims& d : dims_) ngmax = std::max(ngmax, d.ng);
@@ -636,6 +647,21 @@ FactorInfo RiccatiSolver::factor(const StageQp& qp) {
   border_ = border_terminal_ = 0;
   const int lanes = select_border(qp);
   const bool border = lanes > 0;
+  // What solve() needs of the matrices: the dynamics and the border rows' coefficients.
+  for (int k = 0; k + 1 < static_cast<int>(dims_.size()); ++k) {
+    const StageDims& d = dims_[static_cast<std::size_t>(k)];
+    const QpStage& q = qp[k];
+    MatrixXd& F = st_[static_cast<std::size_t>(k)].F;
+    F.leftCols(d.nx) = q.A;
+    F.middleCols(d.nx, d.nu) = q.B;
+    F.rightCols(np_) = q.P;
+  }
+  for (int l = 0; l < lanes; ++l) {
+    const auto [k, i] = lane_[static_cast<std::size_t>(l)];
+    const int nx = dims_[static_cast<std::size_t>(k)].nx;
+    w_->lane_rows.row(l).head(nx) = qp[k].G.row(i).head(nx);
+    w_->lane_rows.row(l).segment(nx, np_) = qp[k].G.row(i).tail(np_);
+  }
   if (std::exchange(expect_wrong_, false) && border) {
     // Negative curvature found with every row in the recursion is the full matrix's inertia.
     const FactorInfo info = recursion(qp, false);
@@ -792,7 +818,9 @@ void RiccatiSolver::solve(const StageQp& qp, QpSolution& out) {
     const auto [k, i] = lane_[static_cast<std::size_t>(l)];
     const QpStage& q = qp[k];
     const int nx = dims_[static_cast<std::size_t>(k)].nx;
-    nu(l) = q.g(i) + row_on_xt(q, i, nx, np, out.x[static_cast<std::size_t>(k)], out.p);
+    const auto row = w.lane_rows.row(l);
+    nu(l) = q.g(i) + row.head(nx).dot(out.x[static_cast<std::size_t>(k)]);
+    if (np > 0) nu(l) += row.segment(nx, np).dot(out.p);
   }
   const auto L = w.schur.C.topLeftCorner(border_, border_).triangularView<Lower>();
   L.solveInPlace(nu);
@@ -800,10 +828,9 @@ void RiccatiSolver::solve(const StageQp& qp, QpSolution& out) {
   for (int k = 0; k < static_cast<int>(dims_.size()); ++k)
     if (nb_[static_cast<std::size_t>(k)] > 0) st_[static_cast<std::size_t>(k)].hb.setZero();
   for (int l = 0; l < border_; ++l) {
-    const auto [k, i] = lane_[static_cast<std::size_t>(l)];
-    const QpStage& q = qp[k];
-    const int nx = dims_[static_cast<std::size_t>(k)].nx;
-    add_row_xt(q, i, nx, np, nu(l), st_[static_cast<std::size_t>(k)].hb);
+    const int k = lane_[static_cast<std::size_t>(l)][0];
+    const int nxt = dims_[static_cast<std::size_t>(k)].nx + np;
+    st_[static_cast<std::size_t>(k)].hb += nu(l) * w.lane_rows.row(l).head(nxt).transpose();
   }
   sweep(qp, true, out);
   for (int l = 0; l < border_; ++l) {
@@ -847,7 +874,7 @@ void RiccatiSolver::border_sweeps(const StageQp& qp) {
       if (k < K) {
         auto v = w.v.head(nxt1);
         v = w.pv_n.col(l).head(nxt1);
-        pull_back(q, v, nx1, nx, np, s.r, qv);
+        pull_back(s.F, v, nx1, nx, d.nu, np, s.r, qv);
         auto dg = s.d.segment(own, ngam);
         dg = w.dt_n.col(l).head(ngam);
       }
@@ -883,8 +910,8 @@ void RiccatiSolver::border_sweeps(const StageQp& qp) {
   for (int k = 0; k < K; ++k) {
     Step& s = st_[static_cast<std::size_t>(k)];
     Step& n = st_[static_cast<std::size_t>(k) + 1];
-    const QpStage& q = qp[k];
-    const int nx = dims_[static_cast<std::size_t>(k)].nx;
+    const int nx = dims_[static_cast<std::size_t>(k)].nx,
+              nu = dims_[static_cast<std::size_t>(k)].nu;
     const int nx1 = dims_[static_cast<std::size_t>(k) + 1].nx;
     S_rows(k);
     for (int l = 0; l < lanes; ++l) {
@@ -893,7 +920,7 @@ void RiccatiSolver::border_sweeps(const StageQp& qp) {
       s.u.noalias() += s.K * s.xt;
       auto x1 = n.xt.head(nx1);
       x1.setZero();
-      push_forward(q, s.xt, s.u, nx, np, x1, n.xt);
+      push_forward(s.F, s.xt, s.u, nx, nu, np, x1, n.xt);
       w.xt.col(l).head(n.nx) = n.xt;
     }
   }
@@ -930,7 +957,7 @@ void RiccatiSolver::sweep(const StageQp& qp, bool push, QpSolution& out, bool st
       auto v = w.v.head(nxt1);  // P_{k+1} b~ + p_{k+1}
       v = n.pv;
       v.noalias() += n.P.leftCols(nx1) * q.b;
-      pull_back(q, v, nx1, nx, np, s.r, qv);
+      pull_back(s.F, v, nx1, nx, d.nu, np, s.r, qv);
       const int ngam = n.pushed();
       auto dg = s.d.segment(own, ngam);
       dg = n.gamma_rhs();
@@ -980,7 +1007,7 @@ void RiccatiSolver::sweep(const StageQp& qp, bool push, QpSolution& out, bool st
       const int ngam = n.pushed();
       auto x1 = n.xt.head(nx1);
       x1 = q.b;
-      push_forward(q, s.xt, s.u, nx, np, x1, n.xt);
+      push_forward(s.F, s.xt, s.u, nx, d.nu, np, x1, n.xt);
       if (states_only) continue;
       n.eta.head(ngam) = s.mu.segment(own, ngam);
       auto v = w.v.head(nxt1);  // lambda~_k = P_{k+1} x~_{k+1} + p_{k+1} + Γ_{k+1}' eta_{k+1}

@@ -122,9 +122,10 @@ Eigen::VectorXd& scratch(Eigen::Index n) {
 }
 }  // namespace
 
-void kkt_residual_rhs(const StageQp& qp, const QpSolution& s, StageQp& out) {
+namespace {
+// K s, plus qp's vectors if with_rhs: the two public functions below.
+void kkt_times_plus(const StageQp& qp, const QpSolution& s, StageQp& out, bool with_rhs) {
   const int n = qp.n_stages();
-  detail::check_solution("kkt_residual_rhs", qp, s);
   const int np = qp.np();
   for (int k = 0; k < n; ++k) {
     const auto i = static_cast<std::size_t>(k);
@@ -139,7 +140,7 @@ void kkt_residual_rhs(const StageQp& qp, const QpSolution& s, StageQp& out) {
       o.h.setZero();
     if (d.nu > 0) o.h.noalias() += st.H.middleCols(d.nx, d.nu) * s.u[i];
     if (np > 0) o.h.noalias() += st.H.rightCols(np) * s.p;
-    o.h += st.h;
+    if (with_rhs) o.h += st.h;
     // The sums of two products below are evaluated as Eigen evaluates them in one expression
     // (each product on its own, then added elementwise in order), but with the second product
     // in a buffer of this thread's that grows once, instead of a temporary per call.
@@ -149,7 +150,7 @@ void kkt_residual_rhs(const StageQp& qp, const QpSolution& s, StageQp& out) {
       o.g.noalias() = st.G.leftCols(d.nx) * s.x[i];
       t.head(d.ng).noalias() = st.G.middleCols(d.nx, d.nu) * s.u[i];
       o.g += t.head(d.ng);
-      o.g += st.g;
+      if (with_rhs) o.g += st.g;
       if (np > 0) o.g.noalias() += st.G.rightCols(np) * s.p;
     }
     if (k + 1 < n) {
@@ -161,7 +162,7 @@ void kkt_residual_rhs(const StageQp& qp, const QpSolution& s, StageQp& out) {
       o.b.noalias() = st.A * s.x[i];
       t.head(nb).noalias() = st.B * s.u[i];
       o.b += t.head(nb);
-      o.b += st.b;
+      if (with_rhs) o.b += st.b;
       o.b -= s.x[i + 1];
       if (np > 0) o.b.noalias() += st.P * s.p;
     }
@@ -173,6 +174,17 @@ void kkt_residual_rhs(const StageQp& qp, const QpSolution& s, StageQp& out) {
       out[0].h.tail(np) += out[k].h.tail(np);
       out[k].h.tail(np).setZero();
     }
+}
+}  // namespace
+
+void kkt_residual_rhs(const StageQp& qp, const QpSolution& s, StageQp& out) {
+  detail::check_solution("kkt_residual_rhs", qp, s);
+  kkt_times_plus(qp, s, out, true);
+}
+
+void kkt_product(const StageQp& qp, const QpSolution& s, StageQp& out) {
+  detail::check_solution("kkt_product", qp, s);
+  kkt_times_plus(qp, s, out, false);
 }
 
 }  // namespace belay::stageqp

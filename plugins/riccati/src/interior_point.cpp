@@ -532,26 +532,27 @@ double Method::solve_refined() {
   auto add = [](std::vector<VectorXd>& a, const std::vector<VectorXd>& b) {
     for (std::size_t i = 0; i < a.size(); ++i) a[i] += b[i];
   };
-  // A correction is kept only if it lowers the residual (a rank decision of the recursion makes
-  // its inverse that of a slightly different matrix, and then a correction can make things worse).
-  // A rejected step shows that this factorization's inverse is too far from the system's for
-  // refinement to converge (on the jump: no later solve with the same factorization kept one), so
-  // the other solves with it skip the steps beyond min_refinement_steps. After three
-  // factorizations in a row rejected their first step, only every refinement_trial_interval-th
-  // factorization tries again (the jump: 191 of 203 first steps rejected, the 12 kept lowered
-  // the residual 1.2 to 3.5 times).
-  stageqp::kkt_residual_rhs(*qp_, *sol_, rq);
-  double res = max_rhs(rq);
   const double rhs_size = 1 + max_rhs(*qp_);
   const double floor = o_.refinement_tol * rhs_size;
-  const bool first = sy.solves++ == 0;
-  if (first && res > floor && refine_rejected_ >= 3) {
-    if (++refine_idle_ < o_.refinement_trial_interval) {
-      sy.refinement_futile = true;
-    } else {
-      refine_idle_ = 0;
+  if (o_.refinement_gmres && o_.max_refinement_steps > 0) {
+    const stageqp::GmresRefiner::Outcome g =
+        sy.gmres.refine(*qp_, *kkt_, *sol_, floor, o_.max_refinement_steps);
+    n_gmres_solves_ += g.solves;
+    if (o_.print_level >= 10) {
+      char buf[128];
+      std::snprintf(buf, sizeof buf, "  gmres: residual %.2e -> %.2e in %d solves\n",
+                    g.initial / rhs_size, g.residual / rhs_size, g.solves);
+      say(buf);
     }
+    return g.residual / rhs_size;
   }
+  // refinement_method richardson: a correction is kept only if it lowers the residual by 0.9 (a
+  // rank decision of the recursion makes its inverse that of a slightly different matrix, and
+  // then a correction can make things worse); a rejected one shows that this factorization's
+  // inverse is too far from the system's for refinement to converge, so the other solves with
+  // it skip the steps beyond min_refinement_steps.
+  stageqp::kkt_residual_rhs(*qp_, *sol_, rq);
+  double res = max_rhs(rq);
   const int max_steps = sy.refinement_futile ? o_.min_refinement_steps : o_.max_refinement_steps;
   if (res > floor && max_steps < o_.max_refinement_steps) ++n_refine_skipped_;
   for (int it = 0; it < max_steps && (res > floor || it < o_.min_refinement_steps); ++it) {
@@ -566,11 +567,9 @@ double Method::solve_refined() {
     stageqp::kkt_residual_rhs(*qp_, trial, rq);
     const double next = max_rhs(rq);
     if (!(next < 0.9 * res)) {
-      if (first && it == 0) ++refine_rejected_;
       sy.refinement_futile = true;
       break;
     }
-    if (first && it == 0) refine_rejected_ = 0;
     std::swap(*sol_, trial);
     res = next;
   }
@@ -622,6 +621,8 @@ void Method::select_qp(Shape shape) {
     // Refinement's buffers too, so that no later iteration makes them.
     sy.rq = map_->make_qp(shape);
     sy.corr = sy.trial = sy.saved = sy.sol;
+    if (o_.refinement_gmres && o_.max_refinement_steps > 0)
+      sy.gmres = stageqp::GmresRefiner(sy.qp, o_.max_refinement_steps);
   }
   qp_ = &sy.qp;
   kkt_ = sy.kkt.get();
@@ -630,7 +631,6 @@ void Method::select_qp(Shape shape) {
 
 stageqp::FactorInfo Method::factor_system() {
   sys(shape_).refinement_futile = false;
-  sys(shape_).solves = 0;
   const AddElapsed timer(kkt_factor_time_);
   ++n_factorizations_;
   const stageqp::FactorInfo info = kkt_->factor(*qp_);
@@ -1399,10 +1399,13 @@ nlp::Result Method::finish(const std::string& status, bool success, bool accepta
                     n_inaccurate_solves_, n_solves_, worst_residual_);
       notes += line;
     }
+    if (n_gmres_solves_ > 0)
+      notes += "Refinement by GMRES: " + std::to_string(n_gmres_solves_) +
+               " solves with the factorizations\n";
     if (n_refine_skipped_ > 0) {
       notes +=
           "Solves not refined (beyond min_refinement_steps), since refinement was rejected "
-          "with the same or recent factorizations: " +
+          "with the same factorization: " +
           std::to_string(n_refine_skipped_) + "\n";
     }
     {

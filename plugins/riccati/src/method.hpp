@@ -15,6 +15,7 @@
 
 #include "belay/nlp/timed_problem.hpp"
 #include "belay/riccati/solver.hpp"
+#include "belay/stageqp/gmres.hpp"
 #include "belay/stageqp/stage_qp.hpp"
 #include "settings.hpp"
 #include "stage_map.hpp"
@@ -191,12 +192,12 @@ class Method {
     stageqp::QpSolution sol;
     stageqp::StageQp rq;  // residuals for iterative refinement
     stageqp::QpSolution corr;
-    stageqp::QpSolution trial;  // a refinement step's candidate (this shape's sizes)
-    stageqp::QpSolution saved;  // a solve's solution while a finer rank_tol is tried
+    stageqp::QpSolution trial;    // a refinement step's candidate (this shape's sizes)
+    stageqp::QpSolution saved;    // a solve's solution while a finer rank_tol is tried
+    stageqp::GmresRefiner gmres;  // refinement_method: gmres
     // A refinement step of a solve with this factorization was rejected (it did not lower the
     // residual): the other solves with it skip theirs (solve_refined). Reset by factor_system().
     bool refinement_futile = false;
-    int solves = 0;  // solves with the current factorization
   };
   System sys_[3];
   System& sys(Shape s) { return sys_[static_cast<int>(s)]; }
@@ -281,9 +282,8 @@ class Method {
   double last_residual_ = 0;    // of the last solve_direction
   int n_augmented_ = 0;         // Newton systems solved with the rows as a penalty
   int n_rank_refinements_ = 0;  // rank_tol lowered after a residual
-  int refine_rejected_ = 0;     // factorizations in a row whose first refinement step was rejected
-  int refine_idle_ = 0;         // factorizations since refinement was last tried
   int n_refine_skipped_ = 0;    // solves not refined for that (the summary)
+  int n_gmres_solves_ = 0;      // refinement_method gmres: its preconditioner solves (summary)
   int rank_futile_ = 0;         // finer rank_tol trials in a row that did not help
   int n_solves_ = 0, n_inaccurate_solves_ = 0;  // Newton solves; those left above 1e-8
   double worst_residual_ = 0;                   // their largest relative residual

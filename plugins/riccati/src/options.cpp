@@ -155,9 +155,9 @@ const nlp::OptionTable& option_table() {
           // tiny pivot whose gains swamp the cost-to-go.
           OptionInfo::real("rank_tol", 1e-8, 0, 1,
                            "Relative pivot below which a stage row has no rank in the controls"),
-          OptionInfo::real("pivot_tol", 1e-14, 0, 1,
-                           "A reduced Hessian's Cholesky pivot at most this times its own "
-                           "diagonal entry fails the inertia test"),
+          OptionInfo::real("pivot_tol", 5e-16, 0, 1,
+                           "A reduced Hessian's j-th Cholesky pivot at most this times j times "
+                           "its own diagonal entry fails the inertia test"),
           OptionInfo::real("lu_pivot_threshold", 0.1, 1e-6, 1,
                            "The stage rows' elimination pivots on the column of least "
                            "curvature among entries of at least this times the largest "
@@ -169,20 +169,22 @@ const nlp::OptionTable& option_table() {
           // min steps) when the residual relative to the right-hand side is at most
           // refinement_tol (belay's own measure: Ipopt's residual_ratio_max differs). Ipopt's
           // min is 1; 0 here, since at refinement_tol 1e-15 only an exact solve is not refined.
-          OptionInfo::integer("min_refinement_steps", 0, 0, 100,
-                              "Iterative refinement steps per solve, at least (Ipopt: 1)"),
+          OptionInfo::integer(
+              "min_refinement_steps", 0, 0, 100,
+              "Iterative refinement steps per solve, at least (richardson; Ipopt: 1)"),
           OptionInfo::integer("max_refinement_steps", 10, 0, 100,
-                              "Iterative refinement steps per solve, at most"),
+                              "Iterative refinement steps (gmres: solves) per solve, at most"),
           OptionInfo::real("refinement_tol", 1e-15, 0, 1,
                            "Refinement stops at this relative KKT residual (after "
                            "min_refinement_steps)"),
-          // belay's own: when refinement cannot converge (the factorization's inverse too far
-          // from the system's, as through the jump's weak pivots), each trial costs a solve
-          // and a residual and is thrown away.
-          OptionInfo::integer("refinement_trial_interval", 10, 1, 1000000,
-                              "After three factorizations in a row rejected their first "
-                              "refinement step, refine only every this many factorizations "
-                              "(1: always)"),
+          // belay's own. GMRES (right-preconditioned by the factorization) converges where
+          // plain refinement cannot: a rank decision of the recursion makes its inverse that of
+          // a nearby matrix, and the KKT matrix's condition near a solution magnifies round-off
+          // the same way (docs/riccati.md, "Refinement by GMRES").
+          OptionInfo::choice("refinement_method", {"gmres", "richardson"},
+                             "gmres: GMRES preconditioned by the factorization, at most "
+                             "max_refinement_steps solves; richardson: Ipopt's iterative "
+                             "refinement"),
           OptionInfo::choice("terminal_rows", {"auto", "border", "push"},
                              "border: the last stage's rows get their multipliers from a Schur "
                              "complement beside the recursion; push: pushed back through the "
@@ -298,7 +300,7 @@ Settings read_settings(const nlp::OptionMap& o) {
   s.min_refinement_steps = integer(o, "min_refinement_steps");
   s.max_refinement_steps = integer(o, "max_refinement_steps");
   s.refinement_tol = real(o, "refinement_tol");
-  s.refinement_trial_interval = integer(o, "refinement_trial_interval");
+  s.refinement_gmres = text(o, "refinement_method") == "gmres";
   if (s.min_refinement_steps > s.max_refinement_steps)
     throw nlp::OptionError("min_refinement_steps", "riccati option 'min_refinement_steps' (" +
                                                        std::to_string(s.min_refinement_steps) +

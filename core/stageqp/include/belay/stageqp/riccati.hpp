@@ -13,8 +13,8 @@
 //   - `rank_deficient` at stage k: more rows pushed back to stage k than it has states, or (at
 //     stage 0) the rows left on x~_0 are dependent. The rows with the dynamics lose rank.
 //   - `not_positive_definite` at stage k: the Hessian of the stage's free controls (the reduced
-//     Hessian, after the rows fixed some) has a Cholesky pivot <= pivot_tol * its diagonal
-//     entry before elimination; at stage 0 the same for the free part of x~_0.
+//     Hessian, after the rows fixed some) has a Cholesky pivot j <= pivot_tol * j * its
+//     diagonal entry before elimination; at stage 0 the same for the free part of x~_0.
 // The KKT matrix has the inertia (n, m, 0) if and only if neither happens (tests/stageqp check
 // it against the dense eigenvalues).
 //
@@ -55,11 +55,13 @@ struct RiccatiOptions {
   // rank_tol times its own largest entry; a pivot below 1e-14 times the largest entry of the
   // stack is round-off.
   double rank_tol = 1e-8;
-  // A Cholesky pivot <= pivot_tol times its own diagonal entry (before elimination) is not
-  // positive. Its round-off is about n eps times that entry (n <= 27 on the rappelling problems:
-  // 6e-15); 1e-14 leaves a small margin above it. (1e-12 failed positive pivots 100 times their
-  // round-off at the end of the gap and the climb, where barrier terms of 1e11 sit on diagonals.)
-  double pivot_tol = 1e-14;
+  // The j-th Cholesky pivot (j = 1, 2, ...) is not positive if it is <= pivot_tol * j times its
+  // own diagonal entry before elimination: its round-off is about j eps times that entry, and
+  // the default, about 2.25 eps, leaves a margin above it (1.35e-14 at the 27th pivot of a
+  // rappelling stage, 4e-15 at the 8th of its stage-0 block). A flat threshold, 1e-14 and 1e-12
+  // before 2026-12-24, failed positive pivots of short blocks at the end of the climb and the
+  // gap, where barrier terms of 1e13 sit on diagonals (docs/riccati.md, "pivot_tol").
+  double pivot_tol = 5e-16;
   // The row elimination's pivots: among the entries of at least lu_pivot_threshold times the
   // largest magnitude left, the one whose column has the least curvature (the largest
   // |entry| / sqrt(R_jj)). A control pressed against its bound (R_jj = its barrier term, up to

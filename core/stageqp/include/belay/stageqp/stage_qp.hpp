@@ -127,5 +127,7 @@ double kkt_residual(const StageQp& qp, const QpSolution& s);
 // The same residual as a right-hand side: out's h, b and g (out has qp's shape) are set so that
 // solving `out` with qp's factorization gives the correction that iterative refinement adds to s.
 void kkt_residual_rhs(const StageQp& qp, const QpSolution& s, StageQp& out);
+// K s alone (qp's h, b and g left out), in out's h, b and g laid out as kkt_residual_rhs's.
+void kkt_product(const StageQp& qp, const QpSolution& s, StageQp& out);
 
 }  // namespace belay::stageqp

@@ -1,0 +1,214 @@
+#include "belay/stageqp/gmres.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include <Eigen/Dense>
+
+namespace belay::stageqp {
+
+namespace {
+// kkt_residual's measure of a residual right-hand side (NaN stays NaN).
+double largest(const StageQp& r) {
+  double v = 0;
+  auto take = [&v](const Eigen::VectorXd& e) {
+    if (e.size() == 0) return;
+    const double a = e.lpNorm<Eigen::Infinity>();
+    v = std::isnan(a) || std::isnan(v) ? a + v : std::max(v, a);
+  };
+  for (int k = 0; k < r.n_stages(); ++k) {
+    take(r[k].h);
+    take(r[k].b);
+    take(r[k].g);
+  }
+  return v;
+}
+}  // namespace
+
+GmresRefiner::GmresRefiner(const StageQp& shape, int restart)
+    : restart_(restart),
+      n_(shape.n_var() + shape.n_row()),
+      work_(std::vector<StageDims>([&] {
+              std::vector<StageDims> d;
+              for (int k = 0; k < shape.n_stages(); ++k) d.push_back(shape.dims(k));
+              return d;
+            }()),
+            shape.np()),
+      z_sol_(make_solution(shape)),
+      best_(z_sol_),
+      V_(Eigen::MatrixXd::Zero(n_, restart + 1)),
+      Z_(Eigen::MatrixXd::Zero(n_, restart)),
+      H_(Eigen::MatrixXd::Zero(restart + 1, restart)),
+      cs_(Eigen::VectorXd::Zero(restart)),
+      sn_(Eigen::VectorXd::Zero(restart)),
+      g_(Eigen::VectorXd::Zero(restart + 1)),
+      y_(Eigen::VectorXd::Zero(restart)),
+      w_(Eigen::VectorXd::Zero(n_)) {
+  if (restart < 1)
+    throw std::invalid_argument("GmresRefiner: restart = " + std::to_string(restart) +
+                                " (need at least 1)");
+}
+
+void GmresRefiner::pack_rhs(const StageQp& from, Eigen::Ref<Eigen::VectorXd> to) const {
+  const int np = from.np();
+  Eigen::Index at = 0;
+  auto put = [&](const auto& v) {
+    to.segment(at, v.size()) = v;
+    at += v.size();
+  };
+  for (int k = 0; k < from.n_stages(); ++k) {
+    const StageDims& d = from.dims(k);
+    put(from[k].h.head(d.nx + d.nu));
+    put(from[k].b);
+    put(from[k].g);
+  }
+  auto p = to.segment(at, np);
+  p.setZero();
+  for (int k = 0; k < from.n_stages(); ++k) p += from[k].h.tail(np);
+}
+
+void GmresRefiner::unpack_rhs(const Eigen::Ref<const Eigen::VectorXd>& from, StageQp& to) const {
+  const int np = to.np();
+  Eigen::Index at = 0;
+  auto get = [&](auto&& v) {
+    v = from.segment(at, v.size());
+    at += v.size();
+  };
+  for (int k = 0; k < to.n_stages(); ++k) {
+    const StageDims& d = to.dims(k);
+    get(to[k].h.head(d.nx + d.nu));
+    get(to[k].b);
+    get(to[k].g);
+    to[k].h.tail(np).setZero();
+  }
+  to[0].h.tail(np) = from.segment(at, np);
+}
+
+void GmresRefiner::pack_solution(const QpSolution& from, Eigen::Ref<Eigen::VectorXd> to) const {
+  Eigen::Index at = 0;
+  auto put = [&](const Eigen::VectorXd& v) {
+    to.segment(at, v.size()) = v;
+    at += v.size();
+  };
+  for (std::size_t k = 0; k < from.x.size(); ++k) {
+    put(from.x[k]);
+    put(from.u[k]);
+    if (k < from.lambda.size()) put(from.lambda[k]);
+    put(from.nu[k]);
+  }
+  put(from.p);
+}
+
+void GmresRefiner::unpack_solution(const Eigen::Ref<const Eigen::VectorXd>& from,
+                                   QpSolution& to) const {
+  Eigen::Index at = 0;
+  auto get = [&](Eigen::VectorXd& v) {
+    v = from.segment(at, v.size());
+    at += v.size();
+  };
+  for (std::size_t k = 0; k < to.x.size(); ++k) {
+    get(to.x[k]);
+    get(to.u[k]);
+    if (k < to.lambda.size()) get(to.lambda[k]);
+    get(to.nu[k]);
+  }
+  get(to.p);
+}
+
+int GmresRefiner::cycle(const StageQp& qp, KktSolver& kkt, QpSolution& s, double tol, int budget) {
+  // work_ holds r = K s + rhs; the cycle solves K c = -r for the correction c.
+  pack_rhs(work_, w_);
+  const double beta = w_.norm();
+  if (!(beta > 0) || !std::isfinite(beta)) return 0;
+  V_.col(0) = -w_ / beta;
+  g_.setZero();
+  g_(0) = beta;
+  int j = 0, solves = 0;
+  while (j < restart_ && solves < budget) {
+    // z_j = M^-1 v_j: the factorization's solve gives y with K y + rhs = 0, so rhs = -v_j.
+    w_ = -V_.col(j);
+    unpack_rhs(w_, work_);
+    kkt.solve(work_, z_sol_);
+    ++solves;
+    pack_solution(z_sol_, Z_.col(j));
+    kkt_product(qp, z_sol_, work_);
+    pack_rhs(work_, w_);
+    // Modified Gram-Schmidt, twice: K's condition makes one pass lose orthogonality.
+    H_.col(j).setZero();
+    for (int pass = 0; pass < 2; ++pass)
+      for (int i = 0; i <= j; ++i) {
+        const double hij = V_.col(i).dot(w_);
+        H_(i, j) += hij;
+        w_ -= hij * V_.col(i);
+      }
+    const double h = w_.norm();
+    if (!std::isfinite(h)) break;  // a NaN from the solve: this column is not used
+    H_(j + 1, j) = h;
+    if (h > 0) V_.col(j + 1) = w_ / h;
+    for (int i = 0; i < j; ++i) {
+      const double a = H_(i, j), b = H_(i + 1, j);
+      H_(i, j) = cs_(i) * a + sn_(i) * b;
+      H_(i + 1, j) = -sn_(i) * a + cs_(i) * b;
+    }
+    const double den = std::hypot(H_(j, j), H_(j + 1, j));
+    if (!(den > 0)) break;  // K M^-1 singular on the Krylov space: no use for this column
+    cs_(j) = H_(j, j) / den;
+    sn_(j) = H_(j + 1, j) / den;
+    H_(j, j) = den;
+    H_(j + 1, j) = 0;
+    g_(j + 1) = -sn_(j) * g_(j);
+    g_(j) = cs_(j) * g_(j);
+    ++j;
+    // |g_j| is the 2-norm of the residual the cycle's correction would leave (in exact
+    // arithmetic), at least its largest entry.
+    if (std::abs(g_(j)) <= tol || h == 0) break;
+  }
+  if (j == 0) return solves;
+  auto y = y_.head(j);
+  y = g_.head(j);
+  H_.topLeftCorner(j, j).triangularView<Eigen::Upper>().solveInPlace(y);
+  w_.noalias() = Z_.leftCols(j) * y;
+  if (!w_.allFinite()) return solves;
+  // s += c.
+  Eigen::Index at = 0;
+  auto add = [&](Eigen::VectorXd& v) {
+    v += w_.segment(at, v.size());
+    at += v.size();
+  };
+  for (std::size_t k = 0; k < s.x.size(); ++k) {
+    add(s.x[k]);
+    add(s.u[k]);
+    if (k < s.lambda.size()) add(s.lambda[k]);
+    add(s.nu[k]);
+  }
+  add(s.p);
+  return solves;
+}
+
+GmresRefiner::Outcome GmresRefiner::refine(const StageQp& qp, KktSolver& kkt, QpSolution& s,
+                                           double tol, int max_solves) {
+  if (qp.n_var() + qp.n_row() != n_ || qp.n_stages() != work_.n_stages())
+    throw std::invalid_argument("GmresRefiner::refine: the QP's shape is not the refiner's");
+  Outcome out;
+  kkt_residual_rhs(qp, s, work_);
+  out.initial = out.residual = largest(work_);
+  if (!(out.residual > tol)) return out;  // (a NaN residual is not refined either)
+  best_ = s;
+  while (out.solves < max_solves) {
+    const int made = cycle(qp, kkt, s, tol, max_solves - out.solves);
+    out.solves += made;
+    kkt_residual_rhs(qp, s, work_);
+    const double res = largest(work_);
+    if (!(res < out.residual)) {  // no progress (round-off's floor): keep the best iterate
+      s = best_;
+      break;
+    }
+    out.residual = res;
+    best_ = s;
+    if (res <= tol || made == 0) break;
+  }
+  return out;
+}
+
+}  // namespace belay::stageqp
