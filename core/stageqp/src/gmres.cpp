@@ -85,35 +85,26 @@ void GmresRefiner::unpack_rhs(const Eigen::Ref<const Eigen::VectorXd>& from, Sta
   to[0].h.tail(np) = from.segment(at, np);
 }
 
+namespace {
+// A solution's vectors in the flattened order: x_k, u_k, lambda_k, nu_k per stage, then p.
+template <class Sol, class F>
+void each_vector(Sol& s, F&& f) {
+  for (std::size_t k = 0; k < s.x.size(); ++k) {
+    f(s.x[k]);
+    f(s.u[k]);
+    if (k < s.lambda.size()) f(s.lambda[k]);
+    f(s.nu[k]);
+  }
+  f(s.p);
+}
+}  // namespace
+
 void GmresRefiner::pack_solution(const QpSolution& from, Eigen::Ref<Eigen::VectorXd> to) const {
   Eigen::Index at = 0;
-  auto put = [&](const Eigen::VectorXd& v) {
+  each_vector(from, [&](const Eigen::VectorXd& v) {
     to.segment(at, v.size()) = v;
     at += v.size();
-  };
-  for (std::size_t k = 0; k < from.x.size(); ++k) {
-    put(from.x[k]);
-    put(from.u[k]);
-    if (k < from.lambda.size()) put(from.lambda[k]);
-    put(from.nu[k]);
-  }
-  put(from.p);
-}
-
-void GmresRefiner::unpack_solution(const Eigen::Ref<const Eigen::VectorXd>& from,
-                                   QpSolution& to) const {
-  Eigen::Index at = 0;
-  auto get = [&](Eigen::VectorXd& v) {
-    v = from.segment(at, v.size());
-    at += v.size();
-  };
-  for (std::size_t k = 0; k < to.x.size(); ++k) {
-    get(to.x[k]);
-    get(to.u[k]);
-    if (k < to.lambda.size()) get(to.lambda[k]);
-    get(to.nu[k]);
-  }
-  get(to.p);
+  });
 }
 
 int GmresRefiner::cycle(const StageQp& qp, KktSolver& kkt, QpSolution& s, double tol, int budget) {
@@ -172,17 +163,10 @@ int GmresRefiner::cycle(const StageQp& qp, KktSolver& kkt, QpSolution& s, double
   if (!w_.allFinite()) return solves;
   // s += c.
   Eigen::Index at = 0;
-  auto add = [&](Eigen::VectorXd& v) {
+  each_vector(s, [&](Eigen::VectorXd& v) {
     v += w_.segment(at, v.size());
     at += v.size();
-  };
-  for (std::size_t k = 0; k < s.x.size(); ++k) {
-    add(s.x[k]);
-    add(s.u[k]);
-    if (k < s.lambda.size()) add(s.lambda[k]);
-    add(s.nu[k]);
-  }
-  add(s.p);
+  });
   return solves;
 }
 

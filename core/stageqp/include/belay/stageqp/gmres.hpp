@@ -46,7 +46,6 @@ class GmresRefiner {
   void pack_rhs(const StageQp& from, Eigen::Ref<Eigen::VectorXd> to) const;
   void unpack_rhs(const Eigen::Ref<const Eigen::VectorXd>& from, StageQp& to) const;
   void pack_solution(const QpSolution& from, Eigen::Ref<Eigen::VectorXd> to) const;
-  void unpack_solution(const Eigen::Ref<const Eigen::VectorXd>& from, QpSolution& to) const;
   // One restart cycle from s (its residual rhs in work_ already): s += the cycle's correction,
   // at most `budget` solves; returns the solves made.
   int cycle(const StageQp& qp, KktSolver& kkt, QpSolution& s, double tol, int budget);
