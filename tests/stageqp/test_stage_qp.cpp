@@ -70,8 +70,14 @@ TEST_CASE("kkt_residual is zero at the solution and measures a wrong one", "[sta
   s.x[0](0) = 0.5;
   s.nu[1](0) = -1.0;  // stationarity in x1 off by 0.5
   CHECK(kkt_residual(qp, s) == Approx(0.5));
+  // The same measure from the residual as a right-hand side.
+  StageQp r = qp;
+  kkt_residual_rhs(qp, s, r);
+  CHECK(max_abs_rhs(r) == Approx(0.5));
   s.nu[1](0) = std::numeric_limits<double>::quiet_NaN();
   CHECK(std::isnan(kkt_residual(qp, s)));
+  kkt_residual_rhs(qp, s, r);
+  CHECK(std::isnan(max_abs_rhs(r)));
   QpSolution wrong = make_solution(qp);
   wrong.x[1].resize(2);
   CHECK_THROWS_WITH(kkt_residual(qp, wrong), Catch::Contains("x[1]"));

@@ -9,32 +9,23 @@
 namespace belay::stageqp {
 
 namespace {
-// kkt_residual's measure of a residual right-hand side (NaN stays NaN).
-double largest(const StageQp& r) {
-  double v = 0;
-  auto take = [&v](const Eigen::VectorXd& e) {
-    if (e.size() == 0) return;
-    const double a = e.lpNorm<Eigen::Infinity>();
-    v = std::isnan(a) || std::isnan(v) ? a + v : std::max(v, a);
-  };
-  for (int k = 0; k < r.n_stages(); ++k) {
-    take(r[k].h);
-    take(r[k].b);
-    take(r[k].g);
+// A right-hand side's pieces in the flattened order, p's rows left out: h over x_k and u_k, b_k
+// and g_k per stage.
+template <class Qp, class F>
+void each_piece(Qp& q, F&& f) {
+  for (int k = 0; k < q.n_stages(); ++k) {
+    const StageDims& d = q.dims(k);
+    f(q[k].h.head(d.nx + d.nu));
+    f(q[k].b);
+    f(q[k].g);
   }
-  return v;
 }
 }  // namespace
 
 GmresRefiner::GmresRefiner(const StageQp& shape, int restart)
     : restart_(restart),
       n_(shape.n_var() + shape.n_row()),
-      work_(std::vector<StageDims>([&] {
-              std::vector<StageDims> d;
-              for (int k = 0; k < shape.n_stages(); ++k) d.push_back(shape.dims(k));
-              return d;
-            }()),
-            shape.np()),
+      work_(shape.all_dims(), shape.np()),
       z_sol_(make_solution(shape)),
       best_(z_sol_),
       V_(Eigen::MatrixXd::Zero(n_, restart + 1)),
@@ -53,16 +44,10 @@ GmresRefiner::GmresRefiner(const StageQp& shape, int restart)
 void GmresRefiner::pack_rhs(const StageQp& from, Eigen::Ref<Eigen::VectorXd> to) const {
   const int np = from.np();
   Eigen::Index at = 0;
-  auto put = [&](const auto& v) {
+  each_piece(from, [&](const auto& v) {
     to.segment(at, v.size()) = v;
     at += v.size();
-  };
-  for (int k = 0; k < from.n_stages(); ++k) {
-    const StageDims& d = from.dims(k);
-    put(from[k].h.head(d.nx + d.nu));
-    put(from[k].b);
-    put(from[k].g);
-  }
+  });
   auto p = to.segment(at, np);
   p.setZero();
   for (int k = 0; k < from.n_stages(); ++k) p += from[k].h.tail(np);
@@ -71,17 +56,11 @@ void GmresRefiner::pack_rhs(const StageQp& from, Eigen::Ref<Eigen::VectorXd> to)
 void GmresRefiner::unpack_rhs(const Eigen::Ref<const Eigen::VectorXd>& from, StageQp& to) const {
   const int np = to.np();
   Eigen::Index at = 0;
-  auto get = [&](auto&& v) {
+  each_piece(to, [&](auto&& v) {
     v = from.segment(at, v.size());
     at += v.size();
-  };
-  for (int k = 0; k < to.n_stages(); ++k) {
-    const StageDims& d = to.dims(k);
-    get(to[k].h.head(d.nx + d.nu));
-    get(to[k].b);
-    get(to[k].g);
-    to[k].h.tail(np).setZero();
-  }
+  });
+  for (int k = 1; k < to.n_stages(); ++k) to[k].h.tail(np).setZero();
   to[0].h.tail(np) = from.segment(at, np);
 }
 
@@ -176,14 +155,14 @@ GmresRefiner::Outcome GmresRefiner::refine(const StageQp& qp, KktSolver& kkt, Qp
     throw std::invalid_argument("GmresRefiner::refine: the QP's shape is not the refiner's");
   Outcome out;
   kkt_residual_rhs(qp, s, work_);
-  out.initial = out.residual = largest(work_);
+  out.initial = out.residual = max_abs_rhs(work_);
   if (!(out.residual > tol)) return out;  // (a NaN residual is not refined either)
   best_ = s;
   while (out.solves < max_solves) {
     const int made = cycle(qp, kkt, s, tol, max_solves - out.solves);
     out.solves += made;
     kkt_residual_rhs(qp, s, work_);
-    const double res = largest(work_);
+    const double res = max_abs_rhs(work_);
     if (!(res < out.residual)) {  // no progress (round-off's floor): keep the best iterate
       s = best_;
       break;

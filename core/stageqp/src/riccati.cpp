@@ -46,18 +46,19 @@ void pull_back(const F& f, const V& v, int nx1, int nx, int nu, int np, R& r, Qv
   qv.tail(np) += v.tail(np);
 }
 
-// A border row (row i of the stage's G, without a control part) on x~ = [x; p]: its value at
-// (x, p), and v += a times its x~ part (the border's G' nu, or a lane's unit right-hand side).
-template <class X, class Pv>
-double row_on_xt(const QpStage& q, int i, int nx, int np, const X& x, const Pv& p) {
-  double v = q.G.row(i).head(nx).dot(x);
-  if (np > 0) v += q.G.row(i).tail(np).dot(p);
+// A border row (a lane's row of Work::lane_rows: its coefficients on x~ = [x; p], copied from the
+// stage's G by factor()): start plus its value at (x, p), and v += a times it (the border's
+// G' nu, or a lane's unit right-hand side).
+template <class Row, class X, class Pv>
+double row_on_xt(const Row& row, int nx, int np, const X& x, const Pv& p, double start = 0) {
+  double v = start + row.head(nx).dot(x);
+  if (np > 0) v += row.segment(nx, np).dot(p);
   return v;
 }
-template <class V>
-void add_row_xt(const QpStage& q, int i, int nx, int np, double a, V& v) {
-  v.head(nx) += a * q.G.row(i).head(nx).transpose();
-  if (np > 0) v.tail(np) += a * q.G.row(i).tail(np).transpose();
+template <class Row, class V>
+void add_row_xt(const Row& row, int nx, int np, double a, V& v) {
+  v.head(nx) += a * row.head(nx).transpose();
+  if (np > 0) v.tail(np) += a * row.segment(nx, np).transpose();
 }
 
 // The forward sweeps' step: x1 (holding b, or zero) += A x + B u + P p; p carried along.
@@ -456,13 +457,7 @@ struct RiccatiSolver::Work {
 };
 
 RiccatiSolver::RiccatiSolver(const StageQp& shape, RiccatiOptions options)
-    : RiccatiSolver(
-          [&] {
-            std::vector<StageDims> d;
-            for (int k = 0; k < shape.n_stages(); ++k) d.push_back(shape.dims(k));
-            return d;
-          }(),
-          shape.np(), options) {}
+    : RiccatiSolver(shape.all_dims(), shape.np(), options) {}
 
 RiccatiSolver::RiccatiSolver(std::vector<StageDims> dims, int np, RiccatiOptions options)
     : opt_(options), dims_(std::move(dims)), np_(np), w_(std::make_unique<Work>()) {
@@ -671,7 +666,7 @@ FactorInfo RiccatiSolver::factor(const StageQp& qp) {
     // S from the lanes' homogeneous solutions (h = C' e_l and no other right-hand side).
     Work& w = *w_;
     factored_ = true;
-    border_sweeps(qp);
+    border_sweeps();
     // -S is symmetric positive semidefinite: definite unless the rows are dependent on the
     // dynamics and the other rows (then the pushed-back recursion below says so).
     auto SK = w.SK.topLeftCorner(lanes, lanes);
@@ -818,9 +813,8 @@ void RiccatiSolver::solve(const StageQp& qp, QpSolution& out) {
     const auto [k, i] = lane_[static_cast<std::size_t>(l)];
     const QpStage& q = qp[k];
     const int nx = dims_[static_cast<std::size_t>(k)].nx;
-    const auto row = w.lane_rows.row(l);
-    nu(l) = q.g(i) + row.head(nx).dot(out.x[static_cast<std::size_t>(k)]);
-    if (np > 0) nu(l) += row.segment(nx, np).dot(out.p);
+    nu(l) =
+        row_on_xt(w.lane_rows.row(l), nx, np, out.x[static_cast<std::size_t>(k)], out.p, q.g(i));
   }
   const auto L = w.schur.C.topLeftCorner(border_, border_).triangularView<Lower>();
   L.solveInPlace(nu);
@@ -829,8 +823,8 @@ void RiccatiSolver::solve(const StageQp& qp, QpSolution& out) {
     if (nb_[static_cast<std::size_t>(k)] > 0) st_[static_cast<std::size_t>(k)].hb.setZero();
   for (int l = 0; l < border_; ++l) {
     const int k = lane_[static_cast<std::size_t>(l)][0];
-    const int nxt = dims_[static_cast<std::size_t>(k)].nx + np;
-    st_[static_cast<std::size_t>(k)].hb += nu(l) * w.lane_rows.row(l).head(nxt).transpose();
+    add_row_xt(w.lane_rows.row(l), dims_[static_cast<std::size_t>(k)].nx, np, nu(l),
+               st_[static_cast<std::size_t>(k)].hb);
   }
   sweep(qp, true, out);
   for (int l = 0; l < border_; ++l) {
@@ -845,7 +839,7 @@ void RiccatiSolver::solve(const StageQp& qp, QpSolution& out) {
 // so the bits are the same; but the stages are the outer loop and the lanes the inner one, so
 // that a stage's matrices are read from memory once for all of them rather than once per lane
 // (the sweeps are memory-bound). Above its own stage a lane is zero.
-void RiccatiSolver::border_sweeps(const StageQp& qp) {
+void RiccatiSolver::border_sweeps() {
   Work& w = *w_;
   const int np = np_;
   const int K = static_cast<int>(dims_.size()) - 1;
@@ -853,13 +847,12 @@ void RiccatiSolver::border_sweeps(const StageQp& qp) {
   for (int k = K; k >= 0; --k) {
     Step& s = st_[static_cast<std::size_t>(k)];
     const StageDims& d = dims_[static_cast<std::size_t>(k)];
-    const QpStage& q = qp[k];
     const int nx = d.nx, nxt = nx + np;
     const int own = d.ng - nb_[static_cast<std::size_t>(k)];
     const int nx1 = k < K ? dims_[static_cast<std::size_t>(k) + 1].nx : 0, nxt1 = nx1 + np;
     const int ngam = k < K ? st_[static_cast<std::size_t>(k) + 1].pushed() : 0;
     for (int l = 0; l < lanes; ++l) {
-      const auto [j, i] = lane_[static_cast<std::size_t>(l)];
+      const int j = lane_[static_cast<std::size_t>(l)][0];
       if (k > j) {
         w.pv_c.col(l).head(nxt).setZero();
         w.dt_c.col(l).head(s.pushed()).setZero();
@@ -870,7 +863,7 @@ void RiccatiSolver::border_sweeps(const StageQp& qp) {
       s.r.setZero();
       qv.setZero();
       s.d.head(own).setZero();
-      if (k == j) add_row_xt(q, i, nx, np, 1.0, qv);
+      if (k == j) add_row_xt(w.lane_rows.row(l), nx, np, 1.0, qv);
       if (k < K) {
         auto v = w.v.head(nxt1);
         v = w.pv_n.col(l).head(nxt1);
@@ -898,13 +891,12 @@ void RiccatiSolver::border_sweeps(const StageQp& qp) {
   }
   auto S_rows = [&](int k) {
     if (nb_[static_cast<std::size_t>(k)] == 0) return;
-    const QpStage& q = qp[k];
     const int nx = dims_[static_cast<std::size_t>(k)].nx;
     for (int a = 0; a < lanes; ++a) {
-      const auto [j, i] = lane_[static_cast<std::size_t>(a)];
-      if (j != k) continue;
+      if (lane_[static_cast<std::size_t>(a)][0] != k) continue;
       for (int l = 0; l < lanes; ++l)
-        w.SK(a, l) = row_on_xt(q, i, nx, np, w.xt.col(l).head(nx), w.xt.col(l).segment(nx, np));
+        w.SK(a, l) = row_on_xt(w.lane_rows.row(a), nx, np, w.xt.col(l).head(nx),
+                               w.xt.col(l).segment(nx, np));
     }
   };
   for (int k = 0; k < K; ++k) {

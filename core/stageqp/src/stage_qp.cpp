@@ -182,6 +182,21 @@ void kkt_residual_rhs(const StageQp& qp, const QpSolution& s, StageQp& out) {
   kkt_times_plus(qp, s, out, true);
 }
 
+double max_abs_rhs(const StageQp& qp) {
+  double v = 0;
+  auto take = [&v](const Eigen::VectorXd& e) {
+    if (e.size() == 0) return;
+    const double a = e.lpNorm<Eigen::Infinity>();
+    v = std::isnan(a) || std::isnan(v) ? a + v : std::max(v, a);
+  };
+  for (int k = 0; k < qp.n_stages(); ++k) {
+    take(qp[k].h);
+    take(qp[k].b);
+    take(qp[k].g);
+  }
+  return v;
+}
+
 void kkt_product(const StageQp& qp, const QpSolution& s, StageQp& out) {
   detail::check_solution("kkt_product", qp, s);
   kkt_times_plus(qp, s, out, false);

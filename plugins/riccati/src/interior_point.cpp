@@ -521,18 +521,10 @@ double Method::solve_refined() {
   System& sy = sys(shape_);
   stageqp::StageQp& rq = sy.rq;
   stageqp::QpSolution& corr = sy.corr;
-  auto max_rhs = [](const stageqp::StageQp& q) {
-    double v = 0;
-    for (int k = 0; k < q.n_stages(); ++k)
-      v = std::max({v, q[k].h.lpNorm<Eigen::Infinity>(),
-                    q[k].b.size() ? q[k].b.lpNorm<Eigen::Infinity>() : 0.0,
-                    q[k].g.size() ? q[k].g.lpNorm<Eigen::Infinity>() : 0.0});
-    return v;
-  };
   auto add = [](std::vector<VectorXd>& a, const std::vector<VectorXd>& b) {
     for (std::size_t i = 0; i < a.size(); ++i) a[i] += b[i];
   };
-  const double rhs_size = 1 + max_rhs(*qp_);
+  const double rhs_size = 1 + stageqp::max_abs_rhs(*qp_);
   const double floor = o_.refinement_tol * rhs_size;
   if (o_.refinement_gmres && o_.max_refinement_steps > 0) {
     const stageqp::GmresRefiner::Outcome g =
@@ -552,7 +544,7 @@ double Method::solve_refined() {
   // inverse is too far from the system's for refinement to converge, so the other solves with
   // it skip the steps beyond min_refinement_steps.
   stageqp::kkt_residual_rhs(*qp_, *sol_, rq);
-  double res = max_rhs(rq);
+  double res = stageqp::max_abs_rhs(rq);
   const int max_steps = sy.refinement_futile ? o_.min_refinement_steps : o_.max_refinement_steps;
   if (res > floor && max_steps < o_.max_refinement_steps) ++n_refine_skipped_;
   for (int it = 0; it < max_steps && (res > floor || it < o_.min_refinement_steps); ++it) {
@@ -565,7 +557,7 @@ double Method::solve_refined() {
     add(trial.nu, corr.nu);
     trial.p += corr.p;
     stageqp::kkt_residual_rhs(*qp_, trial, rq);
-    const double next = max_rhs(rq);
+    const double next = stageqp::max_abs_rhs(rq);
     if (!(next < 0.9 * res)) {
       sy.refinement_futile = true;
       break;

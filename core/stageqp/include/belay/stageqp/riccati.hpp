@@ -119,8 +119,9 @@ class RiccatiSolver final : public KktSolver {
   // computes the states alone and writes only out.x and out.p (the border needs them from a
   // first sweep).
   void sweep(const StageQp& qp, bool push, QpSolution& out, bool states_only = false);
-  // The border's homogeneous solutions, all lanes in one pass, and S (into the work's SK).
-  void border_sweeps(const StageQp& qp);
+  // The border's homogeneous solutions, all lanes in one pass, and S (into the work's SK), from
+  // the factorization's copies of the dynamics and of the border rows.
+  void border_sweeps();
   // Which rows are a border for this factorization (lane_, bmask_, nb_); returns their number.
   int select_border(const StageQp& qp);
 

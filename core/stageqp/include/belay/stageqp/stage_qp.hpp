@@ -68,6 +68,7 @@ class StageQp {
 
   int n_stages() const { return static_cast<int>(dims_.size()); }
   const StageDims& dims(int k) const { return dims_[static_cast<std::size_t>(k)]; }
+  const std::vector<StageDims>& all_dims() const { return dims_; }
   int np() const { return np_; }
   int n_var() const;  // sum of nx + nu, plus np
   int n_row() const;  // dynamics rows plus hard rows
@@ -129,5 +130,8 @@ double kkt_residual(const StageQp& qp, const QpSolution& s);
 void kkt_residual_rhs(const StageQp& qp, const QpSolution& s, StageQp& out);
 // K s alone (qp's h, b and g left out), in out's h, b and g laid out as kkt_residual_rhs's.
 void kkt_product(const StageQp& qp, const QpSolution& s, StageQp& out);
+// The largest absolute entry of qp's h, b and g (NaN if one is NaN): kkt_residual's measure of a
+// residual from kkt_residual_rhs.
+double max_abs_rhs(const StageQp& qp);
 
 }  // namespace belay::stageqp
