@@ -175,6 +175,19 @@ void run(const Row& row, double budget) {
   }
   const double tf = time_per_call([&] { r.factor(qp); }, budget);
   const double ts = time_per_call([&] { r.solve(qp, s); }, budget);
+  // A product with the KKT matrix (a GMRES refinement step's other half).
+  StageQp out(qp.all_dims(), qp.np());
+  const double tp = time_per_call([&] { kkt_product(qp, s, out); }, budget);
+  // The residual (refinement's test); the backward error's denominators for a solution, with
+  // the matrix's |K| 1 known (GmresRefiner::refine computes them once per solve, |K| 1 once per
+  // matrix), and the error of a residual against them (once per restart cycle).
+  const double tr = time_per_call([&] { kkt_residual_rhs(qp, s, out); }, budget);
+  BackwardErrorWork bw(qp);
+  kkt_residual_backward(qp, s, out, bw);
+  const double tsc = time_per_call([&] { backward_error_scale(qp, s, bw, true); }, budget);
+  double sink = 0;
+  const double te = time_per_call([&] { sink += backward_error(out, bw); }, budget);
+  if (!(sink >= 0)) std::printf("(backward error not finite)\n");
   // The KKT residual relative to the solution's size.
   double scale = 1.0;
   for (const auto* v : {&s.x, &s.u, &s.lambda, &s.nu})
@@ -208,9 +221,10 @@ void run(const Row& row, double budget) {
     std::snprintf(buf, sizeof buf, "%.3g", td * 1e3);
     dense = buf;
   }
-  std::printf("| %s | %d | %d | %.4g | %.0f | %.4g | %.0f | %.1e | %s | %s |\n", row.name.c_str(),
-              qp.n_var(), qp.n_row(), tf * 1e3, ff / tf * 1e-6, ts * 1e3, fs / ts * 1e-6, res,
-              pushed.c_str(), dense.c_str());
+  std::printf(
+      "| %s | %d | %d | %.4g | %.0f | %.4g | %.0f | %.4g | %.4g | %.4g | %.3g | %.1e | %s | %s |\n",
+      row.name.c_str(), qp.n_var(), qp.n_row(), tf * 1e3, ff / tf * 1e-6, ts * 1e3, fs / ts * 1e-6,
+      tp * 1e3, tr * 1e3, tsc * 1e3, te * 1e3, res, pushed.c_str(), dense.c_str());
 }
 
 std::vector<StageDims> uniform(int K, int nx, int nu, int ng, int ng_last) {
@@ -289,9 +303,10 @@ int main(int argc, char** argv) {
                   ? "kernels from libxsmm's generator (BELAY_SMALL_GEMM=eigen: Eigen's)"
                   : "Eigen's");
   std::printf(
-      "| shape | n | m | factor ms | factor Mflop/s | solve ms | solve Mflop/s | rel. residual | "
+      "| shape | n | m | factor ms | factor Mflop/s | solve ms | solve Mflop/s | K s ms | "
+      "residual ms | backward error scale ms | backward error ms | rel. residual | "
       "rel. residual, last rows pushed back | dense factor+solve ms |\n"
-      "|---|---|---|---|---|---|---|---|---|---|\n");
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (Row& row : rows) {
     if (!only.empty() && row.name.rfind(only, 0) != 0) continue;
     row.dense = row.dense && dense;

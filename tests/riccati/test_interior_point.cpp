@@ -240,6 +240,40 @@ TEST_CASE("riccati solver: both refinement methods keep Ipopt's iterates",
   CHECK_THROWS_AS(s.set_option("refinement_method", std::string("cg")), nlp::OptionError);
 }
 
+TEST_CASE("riccati solver: refinement_backward_tol stops GMRES at round-off on Ipopt's path",
+          "[riccati][refinement]") {
+  // A solve whose componentwise backward error is a few eps is as exact as K s can be
+  // evaluated; the residual left is round-off that further GMRES solves only shuffle. Stopping
+  // there (the default, 1e-15) keeps Ipopt's path, as not testing it (0) does, and saves
+  // solves on the chain.
+  CHECK(std::get<double>(riccati::InteriorPoint().options().at("refinement_backward_tol")) ==
+        1e-15);
+  const nlp::OptionMap off{{"refinement_backward_tol", 0.0}};
+  compare_with_ipopt("benchmarks/problems/cart_pole_n25.yaml", {}, off);
+  compare_with_ipopt("benchmarks/problems/hanging_chain_n4.yaml", {}, off);
+  const nlp::OptionMap bt{{"refinement_backward_tol", 1e-15}};
+  auto gmres_solves = [](const nlp::OptionMap& extra) {
+    Loaded l = load("benchmarks/problems/hanging_chain_n4.yaml");
+    nlp::OptionMap o = extra;
+    o["print_level"] = 5L;
+    riccati::InteriorPoint s(o);
+    std::string log;
+    s.set_log_sink([&](std::string_view text) { log += text; });
+    REQUIRE(s.solve(l.nlp()).stats.status == "Solve_Succeeded");
+    const std::string key = "Refinement by GMRES: ";
+    const auto at = log.find(key);
+    REQUIRE(at != std::string::npos);
+    return std::stol(log.substr(at + key.size()));
+  };
+  const long plain = gmres_solves({{"refinement_backward_tol", 0.0}});
+  const long stopped = gmres_solves(bt);
+  INFO("GMRES solves: " << plain << " without the backward test, " << stopped << " with it");
+  CHECK(stopped < plain);
+  riccati::InteriorPoint s;
+  CHECK_THROWS_AS(s.set_option("refinement_backward_tol", -1.0), nlp::OptionError);
+  CHECK_THROWS_AS(s.set_option("refinement_backward_tol", 2.0), nlp::OptionError);
+}
+
 TEST_CASE("riccati solver: equality rows as an augmented penalty take Ipopt's iterates",
           "[riccati][augmented]") {
   // equality_rows: augmented condenses the stage rows with the weight 1/delta and iterates their

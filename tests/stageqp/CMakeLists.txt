@@ -5,6 +5,7 @@ belay_add_test(test_stageqp
     test_riccati.cpp
     test_small_gemm.cpp
     test_gmres.cpp
+    test_backward_error.cpp
   LIBS belay::stageqp)
 # Its own executable: it replaces global operator new and malloc with counting ones. Not in a
 # sanitizer build: AddressSanitizer owns operator new there too, and memory that its own new

@@ -153,3 +153,36 @@ TEST_CASE("GmresRefiner::refine does not allocate", "[stageqp][alloc]") {
   CHECK(o.solves == 7);  // the budget, over three cycles
   CHECK(o.residual < o.initial);
 }
+
+TEST_CASE("kkt_residual_backward and GmresRefiner with a backward tolerance do not allocate",
+          "[stageqp][alloc]") {
+  StageQp qp = random_qp(uniform_dims(8, 4, 2, 1, 2), 1, 15);
+  StageQp near = qp;
+  std::mt19937 rng(16);
+  const Eigen::MatrixXd M = stageqp_test::random_matrix(rng, static_cast<int>(near[3].H.rows()),
+                                                        static_cast<int>(near[3].H.rows()));
+  near[3].H += 0.5 * M * M.transpose();
+  RiccatiSolver solver(near);
+  REQUIRE(solver.factor(near).inertia == Inertia::correct);
+  GmresRefiner gmres(qp, 3);
+  BackwardErrorWork work(qp);
+  StageQp out(qp.all_dims(), qp.np());
+  QpSolution s = make_solution(qp);
+  solver.solve(qp, s);
+  const QpSolution start = s;
+  gmres.refine(qp, solver, s, 1e-30, 7, 1e-15);  // first calls: this thread's scratch
+  kkt_residual_backward(qp, s, out, work);
+  double w = 0;
+  GmresRefiner::Outcome o;
+  const long n = count([&] {
+    for (int rep = 0; rep < 3; ++rep) {
+      s = start;
+      w = kkt_residual_backward(qp, s, out, work, rep > 0);
+      o = gmres.refine(qp, solver, s, 1e-30, 7, 1e-15, rep > 0);
+    }
+  });
+  CHECK(n == 0);
+  CHECK(w > 1e-10);
+  CHECK(o.initial_backward == Approx(w));
+  CHECK(o.backward < o.initial_backward);
+}

@@ -1,5 +1,6 @@
 #include "belay/stageqp/gmres.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -26,6 +27,7 @@ GmresRefiner::GmresRefiner(const StageQp& shape, int restart)
     : restart_(restart),
       n_(shape.n_var() + shape.n_row()),
       work_(shape.all_dims(), shape.np()),
+      scale_(shape),
       z_sol_(make_solution(shape)),
       best_(z_sol_),
       V_(Eigen::MatrixXd::Zero(n_, restart + 1)),
@@ -86,11 +88,13 @@ void GmresRefiner::pack_solution(const QpSolution& from, Eigen::Ref<Eigen::Vecto
   });
 }
 
-int GmresRefiner::cycle(const StageQp& qp, KktSolver& kkt, QpSolution& s, double tol, int budget) {
+int GmresRefiner::cycle(const StageQp& qp, KktSolver& kkt, QpSolution& s, double tol,
+                        double reduction, int budget) {
   // work_ holds r = K s + rhs; the cycle solves K c = -r for the correction c.
   pack_rhs(work_, w_);
   const double beta = w_.norm();
   if (!(beta > 0) || !std::isfinite(beta)) return 0;
+  tol = std::max(tol, reduction * beta);
   V_.col(0) = -w_ / beta;
   g_.setZero();
   g_(0) = beta;
@@ -150,26 +154,48 @@ int GmresRefiner::cycle(const StageQp& qp, KktSolver& kkt, QpSolution& s, double
 }
 
 GmresRefiner::Outcome GmresRefiner::refine(const StageQp& qp, KktSolver& kkt, QpSolution& s,
-                                           double tol, int max_solves) {
+                                           double tol, int max_solves, double backward_tol,
+                                           bool same_matrix) {
   if (qp.n_var() + qp.n_row() != n_ || qp.n_stages() != work_.n_stages())
     throw std::invalid_argument("GmresRefiner::refine: the QP's shape is not the refiner's");
   Outcome out;
-  kkt_residual_rhs(qp, s, work_);
-  out.initial = out.residual = max_abs_rhs(work_);
-  if (!(out.residual > tol)) return out;  // (a NaN residual is not refined either)
-  best_ = s;
-  while (out.solves < max_solves) {
-    const int made = cycle(qp, kkt, s, tol, max_solves - out.solves);
-    out.solves += made;
+  const bool test = backward_tol > 0;
+  // The residual in work_, and its backward error against the denominators |K| |s| + |rhs| of
+  // an earlier s: they move by about the corrections' relative size, which is about the
+  // backward error's. Recomputed only after a cycle that started above 1e-6 (a solve far from
+  // K's: a rank decision, a nearby matrix's factorization).
+  if (test) backward_error_scale(qp, s, scale_, same_matrix);
+  auto residual = [&] {
     kkt_residual_rhs(qp, s, work_);
-    const double res = max_abs_rhs(work_);
+    if (test) {
+      if (out.backward > 1e-6) backward_error_scale(qp, s, scale_, true);
+      out.backward = backward_error(work_, scale_);
+    }
+    return max_abs_rhs(work_);
+  };
+  out.initial = out.residual = residual();
+  out.initial_backward = out.backward;
+  if (!(out.residual > tol)) return out;  // (a NaN residual is not refined either)
+  if (test && out.backward <= backward_tol) return out;
+  best_ = s;
+  double best_backward = out.backward;
+  while (out.solves < max_solves) {
+    // With a backward tolerance, the cycle's aim: the 2-norm reduced by what the backward
+    // error still lacks (it scales with the residual where |K| |s| + |rhs| does not change).
+    const double reduction =
+        backward_tol > 0 && out.backward > 0 ? std::min(1.0, backward_tol / out.backward) : 0;
+    const int made = cycle(qp, kkt, s, tol, reduction, max_solves - out.solves);
+    out.solves += made;
+    const double res = residual();
     if (!(res < out.residual)) {  // no progress (round-off's floor): keep the best iterate
       s = best_;
+      out.backward = best_backward;
       break;
     }
     out.residual = res;
     best_ = s;
-    if (res <= tol || made == 0) break;
+    best_backward = out.backward;
+    if (res <= tol || made == 0 || (test && out.backward <= backward_tol)) break;
   }
   return out;
 }

@@ -177,6 +177,154 @@ void kkt_times_plus(const StageQp& qp, const QpSolution& s, StageQp& out, bool w
 }
 }  // namespace
 
+namespace {
+// The largest |entry| of a solution's vectors.
+double max_abs_solution(const QpSolution& s) {
+  double v = 0;
+  auto take = [&v](const Eigen::VectorXd& e) {
+    if (e.size() > 0) v = std::max(v, e.cwiseAbs().maxCoeff());
+  };
+  for (const auto* vs : {&s.x, &s.u, &s.lambda, &s.nu})
+    for (const Eigen::VectorXd& e : *vs) take(e);
+  take(s.p);
+  return v;
+}
+}  // namespace
+
+BackwardErrorWork::BackwardErrorWork(const StageQp& shape)
+    : scale(shape.all_dims(), shape.np()),
+      rows(shape.all_dims(), shape.np()),
+      ones(make_solution(shape)),
+      p_rhs(shape.np()) {
+  for (auto* vs : {&ones.x, &ones.u, &ones.lambda, &ones.nu})
+    for (Eigen::VectorXd& e : *vs) e.setOnes();
+  ones.p.setOnes();
+}
+
+namespace {
+// c += |M| |v| and c_j += |M_j|' |v|, column by column: no copy of |M| (a copy would double the
+// memory a product streams through, which on B4's QPs, 9 MB, no longer fits the cache).
+template <class M, class V, class C>
+void add_abs_product(const M& m, const V& v, C&& c) {
+  for (Eigen::Index j = 0; j < m.cols(); ++j) c += m.col(j).cwiseAbs() * std::abs(v(j));
+}
+template <class M, class V, class C>
+void add_abs_transposed_product(const M& m, const V& v, C&& c) {
+  for (Eigen::Index j = 0; j < m.cols(); ++j) c(j) += m.col(j).cwiseAbs().dot(v.cwiseAbs());
+}
+
+// |K| |s| + |rhs| in cq, laid out as kkt_residual_rhs's residual (the p rows summed at stage
+// 0); with `no_rhs` the right-hand side is left out (|K| 1 from s = ones).
+void kkt_abs_scale(const StageQp& qp, const QpSolution& s, StageQp& cq, bool no_rhs) {
+  const int n = qp.n_stages();
+  const int np = qp.np();
+  for (int k = 0; k < n; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    const StageDims& d = qp.dims(k);
+    const QpStage& st = qp[k];
+    QpStage& c = cq[k];
+    if (no_rhs) {
+      c.h.setZero();
+      c.g.setZero();
+    } else {
+      c.h = st.h.cwiseAbs();
+      c.g = st.g.cwiseAbs();
+    }
+    add_abs_product(st.H.leftCols(d.nx), s.x[i], c.h);
+    add_abs_product(st.H.middleCols(d.nx, d.nu), s.u[i], c.h);
+    add_abs_product(st.H.rightCols(np), s.p, c.h);
+    if (d.ng > 0) {
+      add_abs_transposed_product(st.G, s.nu[i], c.h);
+      add_abs_product(st.G.leftCols(d.nx), s.x[i], c.g);
+      add_abs_product(st.G.middleCols(d.nx, d.nu), s.u[i], c.g);
+      add_abs_product(st.G.rightCols(np), s.p, c.g);
+    }
+    if (k + 1 < n) {
+      add_abs_transposed_product(st.A, s.lambda[i], c.h.head(d.nx));
+      add_abs_transposed_product(st.B, s.lambda[i], c.h.segment(d.nx, d.nu));
+      add_abs_transposed_product(st.P, s.lambda[i], c.h.tail(np));
+      c.b = s.x[i + 1].cwiseAbs();  // the -I on x_{k+1}
+      if (!no_rhs) c.b += st.b.cwiseAbs();
+      add_abs_product(st.A, s.x[i], c.b);
+      add_abs_product(st.B, s.u[i], c.b);
+      add_abs_product(st.P, s.p, c.b);
+    }
+    if (k > 0) c.h.head(d.nx) += s.lambda[i - 1].cwiseAbs();  // the -I on lambda_{k-1}
+  }
+  if (np > 0)
+    for (int k = 1; k < n; ++k) {
+      cq[0].h.tail(np) += cq[k].h.tail(np);
+      cq[k].h.tail(np).setZero();
+    }
+}
+}  // namespace
+
+void backward_error_scale(const StageQp& qp, const QpSolution& s, BackwardErrorWork& work,
+                          bool same_matrix) {
+  detail::check_solution("backward_error_scale", qp, s);
+  if (!same_matrix) kkt_abs_scale(qp, work.ones, work.rows, true);
+  kkt_abs_scale(qp, s, work.scale, false);
+  const double smax = max_abs_solution(s);
+  const double tau = 1000.0 * (qp.n_var() + qp.n_row()) * std::numeric_limits<double>::epsilon();
+  using Seg = Eigen::Ref<const Eigen::VectorXd>;
+  // Arioli, Demmel and Duff's two sets: where |K| |s| + |rhs| is tiny against the row's size
+  // times |s|'s (a row whose terms cancel to near zero), the row is measured normwise.
+  auto finish = [&](Eigen::Ref<Eigen::VectorXd> c, const Seg& d, const Seg& rhs) {
+    if (c.size() == 0) return;
+    const auto dn = d.array() * smax + rhs.array().abs();
+    c = (c.array() > tau * dn).select(c.array(), dn).matrix();
+  };
+  // The p rows' right-hand side is the sum over the stages (their residual is at stage 0; at
+  // the other stages it is zero and so is their ratio).
+  const int np = qp.np();
+  if (np > 0) {
+    work.p_rhs = qp[0].h.tail(np).cwiseAbs();
+    for (int k = 1; k < qp.n_stages(); ++k) work.p_rhs += qp[k].h.tail(np).cwiseAbs();
+  }
+  for (int k = 0; k < qp.n_stages(); ++k) {
+    QpStage& c = work.scale[k];
+    const QpStage& d = work.rows[k];
+    const Eigen::Index nw = c.h.size() - np;
+    finish(c.h.head(nw), d.h.head(nw), qp[k].h.head(nw));
+    if (k == 0 && np > 0) finish(c.h.tail(np), d.h.tail(np), work.p_rhs);
+    finish(c.b, d.b, qp[k].b);
+    finish(c.g, d.g, qp[k].g);
+  }
+}
+
+double backward_error(const StageQp& residual, const BackwardErrorWork& work) {
+  if (residual.n_stages() != work.scale.n_stages())
+    throw std::invalid_argument("backward_error: the residual's shape is not the scale's");
+  double w = 0;
+  bool nan = false;
+  auto take = [&](const Eigen::VectorXd& r, const Eigen::VectorXd& den) {
+    if (r.size() == 0) return;
+    if (r.size() != den.size())
+      throw std::invalid_argument("backward_error: the residual's shape is not the scale's");
+    // A zero residual counts 0 (also where its row's scale is 0: nothing to explain).
+    const auto a = r.array().abs();
+    const auto q = (a == 0).select(Eigen::ArrayXd::Zero(r.size()), a / den.array());
+    if (q.isNaN().any())
+      nan = true;
+    else
+      w = std::max(w, q.maxCoeff());
+  };
+  for (int k = 0; k < residual.n_stages(); ++k) {
+    take(residual[k].h, work.scale[k].h);
+    take(residual[k].b, work.scale[k].b);
+    take(residual[k].g, work.scale[k].g);
+  }
+  return nan ? std::numeric_limits<double>::quiet_NaN() : w;
+}
+
+double kkt_residual_backward(const StageQp& qp, const QpSolution& s, StageQp& out,
+                             BackwardErrorWork& work, bool same_matrix) {
+  detail::check_solution("kkt_residual_backward", qp, s);
+  kkt_times_plus(qp, s, out, true);
+  backward_error_scale(qp, s, work, same_matrix);
+  return backward_error(out, work);
+}
+
 void kkt_residual_rhs(const StageQp& qp, const QpSolution& s, StageQp& out) {
   detail::check_solution("kkt_residual_rhs", qp, s);
   kkt_times_plus(qp, s, out, true);

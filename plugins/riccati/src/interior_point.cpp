@@ -528,12 +528,20 @@ double Method::solve_refined() {
   const double floor = o_.refinement_tol * rhs_size;
   if (o_.refinement_gmres && o_.max_refinement_steps > 0) {
     const stageqp::GmresRefiner::Outcome g =
-        sy.gmres.refine(*qp_, *kkt_, *sol_, floor, o_.max_refinement_steps);
+        sy.gmres.refine(*qp_, *kkt_, *sol_, floor, o_.max_refinement_steps,
+                        o_.refinement_backward_tol, sy.backward_seen);
+    if (g.initial_backward > 0) sy.backward_seen = true;
     n_gmres_solves_ += g.solves;
     if (o_.print_level >= 10) {
-      char buf[128];
-      std::snprintf(buf, sizeof buf, "  gmres: residual %.2e -> %.2e in %d solves\n",
-                    g.initial / rhs_size, g.residual / rhs_size, g.solves);
+      char buf[160];
+      if (o_.refinement_backward_tol > 0)
+        std::snprintf(buf, sizeof buf,
+                      "  gmres: residual %.2e -> %.2e, backward error %.2e -> %.2e in %d solves\n",
+                      g.initial / rhs_size, g.residual / rhs_size, g.initial_backward, g.backward,
+                      g.solves);
+      else
+        std::snprintf(buf, sizeof buf, "  gmres: residual %.2e -> %.2e in %d solves\n",
+                      g.initial / rhs_size, g.residual / rhs_size, g.solves);
       say(buf);
     }
     return g.residual / rhs_size;
@@ -623,6 +631,7 @@ void Method::select_qp(Shape shape) {
 
 stageqp::FactorInfo Method::factor_system() {
   sys(shape_).refinement_futile = false;
+  sys(shape_).backward_seen = false;
   const AddElapsed timer(kkt_factor_time_);
   ++n_factorizations_;
   const stageqp::FactorInfo info = kkt_->factor(*qp_);

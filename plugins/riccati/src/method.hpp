@@ -198,6 +198,9 @@ class Method {
     // A refinement step of a solve with this factorization was rejected (it did not lower the
     // residual): the other solves with it skip theirs (solve_refined). Reset by factor_system().
     bool refinement_futile = false;
+    // The refinement's backward-error test has seen this factorization's matrix (|K| kept in
+    // the refiner). Reset by factor_system().
+    bool backward_seen = false;
   };
   System sys_[3];
   System& sys(Shape s) { return sys_[static_cast<int>(s)]; }

@@ -177,6 +177,14 @@ const nlp::OptionTable& option_table() {
           OptionInfo::real("refinement_tol", 1e-15, 0, 1,
                            "Refinement stops at this relative KKT residual (after "
                            "min_refinement_steps)"),
+          // belay's own (LAPACK's dgerfs and MUMPS's refinement stop the same way): at a few
+          // eps of backward error a solve is as exact as round-off lets K s be evaluated, and
+          // refinement only shuffles the residual (B4 n = 16: 303 GMRES solves without the
+          // test, 111 with it, the same iterates; docs/riccati.md).
+          OptionInfo::real("refinement_backward_tol", 1e-15, 0, 1,
+                           "GMRES refinement also stops once the solve's componentwise "
+                           "backward error (Oettli-Prager: max |r_i| / (|K| |s| + |rhs|)_i) is "
+                           "at most this (0: not tested)"),
           // belay's own. GMRES (right-preconditioned by the factorization) converges where
           // plain refinement cannot: a rank decision of the recursion makes its inverse that of
           // a nearby matrix, and the KKT matrix's condition near a solution magnifies round-off
@@ -300,6 +308,7 @@ Settings read_settings(const nlp::OptionMap& o) {
   s.min_refinement_steps = integer(o, "min_refinement_steps");
   s.max_refinement_steps = integer(o, "max_refinement_steps");
   s.refinement_tol = real(o, "refinement_tol");
+  s.refinement_backward_tol = real(o, "refinement_backward_tol");
   s.refinement_gmres = text(o, "refinement_method") == "gmres";
   if (s.min_refinement_steps > s.max_refinement_steps)
     throw nlp::OptionError("min_refinement_steps", "riccati option 'min_refinement_steps' (" +

@@ -47,6 +47,7 @@ struct Settings {
   double rank_tol, weak_row_tol, pivot_tol, lu_pivot_threshold;
   int min_refinement_steps, max_refinement_steps;
   double refinement_tol;
+  double refinement_backward_tol;  // 0: not tested
   bool refinement_gmres;
   enum class Terminal { automatic, border, push } terminal_rows;
   enum class Rows { hard, augmented, automatic } equality_rows;

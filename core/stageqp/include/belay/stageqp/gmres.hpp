@@ -32,13 +32,27 @@ class GmresRefiner {
     double residual = 0;  // kkt_residual's measure of s on return (the largest absolute entry)
     double initial = 0;   // the same before refinement
     int solves = 0;       // solves with the factorization (the preconditioner's applications)
+    // The backward error of s (kkt_residual_backward) before and on return; 0 if backward_tol
+    // was 0 (not computed).
+    double backward = 0, initial_backward = 0;
   };
 
   // Improves s, a solution of qp computed with kkt's last factorization (of qp's matrix or of a
-  // nearby one), until its KKT residual is at most tol or max_solves further solves were made
-  // (restarting every `restart` of them). s is replaced only by an iterate with a smaller
-  // residual, so the result is never worse than s. kkt's factorization must be `correct`.
-  Outcome refine(const StageQp& qp, KktSolver& kkt, QpSolution& s, double tol, int max_solves);
+  // nearby one), until its KKT residual is at most tol, or its componentwise backward error
+  // (kkt_residual_backward()) at most backward_tol (> 0; 0: not tested), or max_solves further
+  // solves were made (restarting every `restart` of them). s is replaced only by an iterate with a
+  // smaller residual, so the result is never worse than s. kkt's factorization must be `correct`.
+  //
+  // The backward error is what refinement can lower: once it is at round-off (a few eps), the
+  // residual that is left is the round-off of K s itself, and further solves only shuffle it.
+  // Its denominators are computed once, for s as given (backward_error_scale), and each
+  // refined residual is measured against them. Each restart cycle then aims at the residual's
+  // reduction that backward_tol asks for (its 2-norm by backward_tol / the backward error, at
+  // least down to tol). `same_matrix`: qp's matrix is that of the last refine() call that
+  // tested the backward error (then |K| 1 is not computed again; the second-order corrections'
+  // solves share their Newton system's matrix).
+  Outcome refine(const StageQp& qp, KktSolver& kkt, QpSolution& s, double tol, int max_solves,
+                 double backward_tol = 0, bool same_matrix = false);
 
   int restart() const { return restart_; }
 
@@ -47,12 +61,15 @@ class GmresRefiner {
   void unpack_rhs(const Eigen::Ref<const Eigen::VectorXd>& from, StageQp& to) const;
   void pack_solution(const QpSolution& from, Eigen::Ref<Eigen::VectorXd> to) const;
   // One restart cycle from s (its residual rhs in work_ already): s += the cycle's correction,
-  // at most `budget` solves; returns the solves made.
-  int cycle(const StageQp& qp, KktSolver& kkt, QpSolution& s, double tol, int budget);
+  // at most `budget` solves, until the residual's 2-norm estimate is at most tol or `reduction`
+  // times its start; returns the solves made.
+  int cycle(const StageQp& qp, KktSolver& kkt, QpSolution& s, double tol, double reduction,
+            int budget);
 
   int restart_ = 0;
   Eigen::Index n_ = 0;
   StageQp work_;               // right-hand sides for the preconditioner and products with K
+  BackwardErrorWork scale_;    // the backward error's denominators
   QpSolution z_sol_;           // one preconditioned vector, unflattened
   QpSolution best_;            // the iterate with the smallest residual so far
   Eigen::MatrixXd V_, Z_, H_;  // Arnoldi basis (residual space), preconditioned basis, Hessenberg

@@ -133,5 +133,35 @@ void kkt_product(const StageQp& qp, const QpSolution& s, StageQp& out);
 // The largest absolute entry of qp's h, b and g (NaN if one is NaN): kkt_residual's measure of a
 // residual from kkt_residual_rhs.
 double max_abs_rhs(const StageQp& qp);
+// The componentwise backward error of a solution s (Oettli and Prager): the smallest w such that
+// s solves a system whose every matrix and right-hand-side entry differs from qp's by at most w
+// times its own magnitude, max_i |r_i| / (|K| |s| + |rhs|)_i for the residual r = K s + rhs. A
+// row whose terms cancel (|K| |s| + |rhs| at most 1000 n eps times its normwise size
+// (|K| 1)_i max|s| + |rhs_i|) is measured against that size instead (Arioli, Demmel and Duff,
+// SIAM J. Matrix Anal. Appl. 10, 1989): its entries are round-off of nothing. A solve at
+// round-off has w of a few eps whatever K's condition and scaling; refinement cannot do better,
+// so it can stop there (as LAPACK's dgerfs does).
+//
+// BackwardErrorWork holds the denominators. backward_error_scale() computes them for s (about
+// two products with |K|; for a new matrix, not `same_matrix` (that of the last call with
+// `work`), also |K| 1); backward_error() is the error of a residual laid out as
+// kkt_residual_rhs's against them, one pass over the vectors (NaN if the residual is not
+// finite). Refinement changes s by far less than s, so a refiner computes the scale once per
+// solve and tests each refined residual against it. kkt_residual_backward() is
+// kkt_residual_rhs(qp, s, out) (bit for bit), the scale for s and the error of out.
+struct BackwardErrorWork {
+  BackwardErrorWork() = default;
+  explicit BackwardErrorWork(const StageQp& shape);  // buffers for QPs of this shape
+  // The denominators, laid out as a residual; |K| 1 (kept for the same matrix); all ones (for
+  // |K| 1); the p rows' |rhs| (summed over the stages).
+  StageQp scale, rows;
+  QpSolution ones;
+  Eigen::VectorXd p_rhs;
+};
+void backward_error_scale(const StageQp& qp, const QpSolution& s, BackwardErrorWork& work,
+                          bool same_matrix = false);
+double backward_error(const StageQp& residual, const BackwardErrorWork& work);
+double kkt_residual_backward(const StageQp& qp, const QpSolution& s, StageQp& out,
+                             BackwardErrorWork& work, bool same_matrix = false);
 
 }  // namespace belay::stageqp
