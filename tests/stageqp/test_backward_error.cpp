@@ -10,6 +10,7 @@
 
 #include "belay/stageqp/gmres.hpp"
 #include "belay/stageqp/riccati.hpp"
+#include "hand_qp.hpp"
 #include "random_qp.hpp"
 
 using namespace belay::stageqp;
@@ -201,20 +202,8 @@ TEST_CASE("kkt_residual_backward measures a row whose terms cancel normwise",
 
 TEST_CASE("kkt_residual_backward: zero at an exact solution, NaN with a NaN",
           "[stageqp][backward]") {
-  // min 1/2 (x0^2 + u0^2 + x1^2)  s.t.  x1 = x0 + u0,  x1 - 1 = 0: solved by hand.
-  StageQp qp({{1, 1, 0}, {1, 0, 1}}, 0);
-  qp[0].H.setIdentity();
-  qp[0].A(0, 0) = 1;
-  qp[0].B(0, 0) = 1;
-  qp[1].H(0, 0) = 1;
-  qp[1].G(0, 0) = 1;
-  qp[1].g(0) = -1;
-  QpSolution s = make_solution(qp);
-  s.x[0](0) = 0.5;
-  s.u[0](0) = 0.5;
-  s.x[1](0) = 1.0;
-  s.lambda[0](0) = -0.5;
-  s.nu[1](0) = -1.5;
+  const StageQp qp = stageqp_test::hand_qp();
+  QpSolution s = stageqp_test::hand_solution();
   BackwardErrorWork work(qp);
   StageQp out = qp;
   CHECK(kkt_residual_backward(qp, s, out, work) == 0.0);

@@ -3,6 +3,7 @@
 
 #include "belay/stageqp/dense.hpp"
 #include "belay/stageqp/riccati.hpp"
+#include "hand_qp.hpp"
 #include "random_qp.hpp"
 
 using namespace belay::stageqp;
@@ -10,13 +11,7 @@ using stageqp_test::random_qp;
 using stageqp_test::uniform_dims;
 
 TEST_CASE("DenseKktSolver solves the hand QP", "[stageqp][dense]") {
-  StageQp qp({{1, 1, 0}, {1, 0, 1}}, 0);
-  qp[0].H.setIdentity();
-  qp[0].A(0, 0) = 1;
-  qp[0].B(0, 0) = 1;
-  qp[1].H(0, 0) = 1;
-  qp[1].G(0, 0) = 1;
-  qp[1].g(0) = -1;
+  const StageQp qp = stageqp_test::hand_qp();
   DenseKktSolver dense(qp);
   const FactorInfo info = dense.factor(qp);
   REQUIRE(info.inertia == Inertia::correct);

@@ -6,23 +6,12 @@
 #include <catch2/catch.hpp>
 
 #include "belay/stageqp/stage_qp.hpp"
+#include "hand_qp.hpp"
 
 using namespace belay::stageqp;
 
-namespace {
-// min 1/2 (x0^2 + u0^2 + x1^2)  s.t.  x1 = x0 + u0,  x1 - 1 = 0.
-// Solution x0 = u0 = 1/2, x1 = 1, lambda0 = -1/2, nu1 = -3/2.
-StageQp hand_qp() {
-  StageQp qp({{1, 1, 0}, {1, 0, 1}}, 0);
-  qp[0].H.setIdentity();
-  qp[0].A(0, 0) = 1;
-  qp[0].B(0, 0) = 1;
-  qp[1].H(0, 0) = 1;
-  qp[1].G(0, 0) = 1;
-  qp[1].g(0) = -1;
-  return qp;
-}
-}  // namespace
+using stageqp_test::hand_qp;
+using stageqp_test::hand_solution;
 
 TEST_CASE("StageQp sizes every block from the stage dims", "[stageqp]") {
   StageQp qp({{3, 2, 1}, {4, 1, 0}, {2, 0, 2}}, 1);
@@ -58,12 +47,7 @@ TEST_CASE("StageQp rejects bad dims", "[stageqp]") {
 
 TEST_CASE("kkt_residual is zero at the solution and measures a wrong one", "[stageqp]") {
   const StageQp qp = hand_qp();
-  QpSolution s = make_solution(qp);
-  s.x[0](0) = 0.5;
-  s.u[0](0) = 0.5;
-  s.x[1](0) = 1.0;
-  s.lambda[0](0) = -0.5;
-  s.nu[1](0) = -1.5;
+  QpSolution s = hand_solution();
   CHECK(kkt_residual(qp, s) == 0.0);
   s.x[0](0) = 0.6;  // stationarity in x0 and the dynamics are both off by 0.1
   CHECK(kkt_residual(qp, s) == Approx(0.1));
