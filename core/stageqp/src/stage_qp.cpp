@@ -192,30 +192,34 @@ double max_abs_solution(const QpSolution& s) {
 }  // namespace
 
 BackwardErrorWork::BackwardErrorWork(const StageQp& shape)
-    : scale(shape.all_dims(), shape.np()),
-      rows(shape.all_dims(), shape.np()),
-      ones(make_solution(shape)),
-      p_rhs(shape.np()) {
-  for (auto* vs : {&ones.x, &ones.u, &ones.lambda, &ones.nu})
-    for (Eigen::VectorXd& e : *vs) e.setOnes();
-  ones.p.setOnes();
-}
+    : scale(shape.all_dims(), shape.np()), rows(shape.all_dims(), shape.np()), p_rhs(shape.np()) {}
 
 namespace {
 // c += |M| |v| and c_j += |M_j|' |v|, column by column: no copy of |M| (a copy would double the
-// memory a product streams through, which on B4's QPs, 9 MB, no longer fits the cache).
-template <class M, class V, class C>
-void add_abs_product(const M& m, const V& v, C&& c) {
-  for (Eigen::Index j = 0; j < m.cols(); ++j) c += m.col(j).cwiseAbs() * std::abs(v(j));
+// memory a product streams through, which on B4's QPs, 9 MB, no longer fits the cache). With
+// W also d += |M| 1 (d_j += sum |M_j|), from the same pass over M: each column is read from
+// memory once and its second use is in L1.
+template <bool W, class M, class V, class C, class D>
+void add_abs_product(const M& m, const V& v, C&& c, D&& d) {
+  for (Eigen::Index j = 0; j < m.cols(); ++j) {
+    const auto a = m.col(j).cwiseAbs();
+    c += a * std::abs(v(j));
+    if constexpr (W) d += a;
+  }
 }
-template <class M, class V, class C>
-void add_abs_transposed_product(const M& m, const V& v, C&& c) {
-  for (Eigen::Index j = 0; j < m.cols(); ++j) c(j) += m.col(j).cwiseAbs().dot(v.cwiseAbs());
+template <bool W, class M, class V, class C, class D>
+void add_abs_transposed_product(const M& m, const V& v, C&& c, D&& d) {
+  for (Eigen::Index j = 0; j < m.cols(); ++j) {
+    const auto a = m.col(j).cwiseAbs();
+    c(j) += a.dot(v.cwiseAbs());
+    if constexpr (W) d(j) += a.sum();
+  }
 }
 
-// |K| |s| + |rhs| in cq, laid out as kkt_residual_rhs's residual (the p rows summed at stage
-// 0); with `no_rhs` the right-hand side is left out (|K| 1 from s = ones).
-void kkt_abs_scale(const StageQp& qp, const QpSolution& s, StageQp& cq, bool no_rhs) {
+// |K| |s| + |rhs| in cq and, with W, |K| 1 in rq, laid out as kkt_residual_rhs's residual (the
+// p rows summed at stage 0). One pass over the matrices for both.
+template <bool W>
+void kkt_abs_scale(const StageQp& qp, const QpSolution& s, StageQp& cq, StageQp& rq) {
   const int n = qp.n_stages();
   const int np = qp.np();
   for (int k = 0; k < n; ++k) {
@@ -223,38 +227,46 @@ void kkt_abs_scale(const StageQp& qp, const QpSolution& s, StageQp& cq, bool no_
     const StageDims& d = qp.dims(k);
     const QpStage& st = qp[k];
     QpStage& c = cq[k];
-    if (no_rhs) {
-      c.h.setZero();
-      c.g.setZero();
-    } else {
-      c.h = st.h.cwiseAbs();
-      c.g = st.g.cwiseAbs();
+    QpStage& r = rq[k];  // not written unless W
+    c.h = st.h.cwiseAbs();
+    c.g = st.g.cwiseAbs();
+    if constexpr (W) {
+      r.h.setZero();
+      r.g.setZero();
     }
-    add_abs_product(st.H.leftCols(d.nx), s.x[i], c.h);
-    add_abs_product(st.H.middleCols(d.nx, d.nu), s.u[i], c.h);
-    add_abs_product(st.H.rightCols(np), s.p, c.h);
+    add_abs_product<W>(st.H.leftCols(d.nx), s.x[i], c.h, r.h);
+    add_abs_product<W>(st.H.middleCols(d.nx, d.nu), s.u[i], c.h, r.h);
+    add_abs_product<W>(st.H.rightCols(np), s.p, c.h, r.h);
     if (d.ng > 0) {
-      add_abs_transposed_product(st.G, s.nu[i], c.h);
-      add_abs_product(st.G.leftCols(d.nx), s.x[i], c.g);
-      add_abs_product(st.G.middleCols(d.nx, d.nu), s.u[i], c.g);
-      add_abs_product(st.G.rightCols(np), s.p, c.g);
+      add_abs_transposed_product<W>(st.G, s.nu[i], c.h, r.h);
+      add_abs_product<W>(st.G.leftCols(d.nx), s.x[i], c.g, r.g);
+      add_abs_product<W>(st.G.middleCols(d.nx, d.nu), s.u[i], c.g, r.g);
+      add_abs_product<W>(st.G.rightCols(np), s.p, c.g, r.g);
     }
     if (k + 1 < n) {
-      add_abs_transposed_product(st.A, s.lambda[i], c.h.head(d.nx));
-      add_abs_transposed_product(st.B, s.lambda[i], c.h.segment(d.nx, d.nu));
-      add_abs_transposed_product(st.P, s.lambda[i], c.h.tail(np));
-      c.b = s.x[i + 1].cwiseAbs();  // the -I on x_{k+1}
-      if (!no_rhs) c.b += st.b.cwiseAbs();
-      add_abs_product(st.A, s.x[i], c.b);
-      add_abs_product(st.B, s.u[i], c.b);
-      add_abs_product(st.P, s.p, c.b);
+      add_abs_transposed_product<W>(st.A, s.lambda[i], c.h.head(d.nx), r.h.head(d.nx));
+      add_abs_transposed_product<W>(st.B, s.lambda[i], c.h.segment(d.nx, d.nu),
+                                    r.h.segment(d.nx, d.nu));
+      add_abs_transposed_product<W>(st.P, s.lambda[i], c.h.tail(np), r.h.tail(np));
+      c.b = s.x[i + 1].cwiseAbs() + st.b.cwiseAbs();  // the -I on x_{k+1}
+      if constexpr (W) r.b.setOnes();
+      add_abs_product<W>(st.A, s.x[i], c.b, r.b);
+      add_abs_product<W>(st.B, s.u[i], c.b, r.b);
+      add_abs_product<W>(st.P, s.p, c.b, r.b);
     }
-    if (k > 0) c.h.head(d.nx) += s.lambda[i - 1].cwiseAbs();  // the -I on lambda_{k-1}
+    if (k > 0) {  // the -I on lambda_{k-1}
+      c.h.head(d.nx) += s.lambda[i - 1].cwiseAbs();
+      if constexpr (W) r.h.head(d.nx).array() += 1.0;
+    }
   }
   if (np > 0)
     for (int k = 1; k < n; ++k) {
       cq[0].h.tail(np) += cq[k].h.tail(np);
       cq[k].h.tail(np).setZero();
+      if constexpr (W) {
+        rq[0].h.tail(np) += rq[k].h.tail(np);
+        rq[k].h.tail(np).setZero();
+      }
     }
 }
 }  // namespace
@@ -262,8 +274,10 @@ void kkt_abs_scale(const StageQp& qp, const QpSolution& s, StageQp& cq, bool no_
 void backward_error_scale(const StageQp& qp, const QpSolution& s, BackwardErrorWork& work,
                           bool same_matrix) {
   detail::check_solution("backward_error_scale", qp, s);
-  if (!same_matrix) kkt_abs_scale(qp, work.ones, work.rows, true);
-  kkt_abs_scale(qp, s, work.scale, false);
+  if (same_matrix)
+    kkt_abs_scale<false>(qp, s, work.scale, work.rows);
+  else
+    kkt_abs_scale<true>(qp, s, work.scale, work.rows);
   const double smax = max_abs_solution(s);
   const double tau = 1000.0 * (qp.n_var() + qp.n_row()) * std::numeric_limits<double>::epsilon();
   using Seg = Eigen::Ref<const Eigen::VectorXd>;

@@ -142,9 +142,9 @@ double max_abs_rhs(const StageQp& qp);
 // round-off has w of a few eps whatever K's condition and scaling; refinement cannot do better,
 // so it can stop there (as LAPACK's dgerfs does).
 //
-// BackwardErrorWork holds the denominators. backward_error_scale() computes them for s (about
-// two products with |K|; for a new matrix, not `same_matrix` (that of the last call with
-// `work`), also |K| 1); backward_error() is the error of a residual laid out as
+// BackwardErrorWork holds the denominators. backward_error_scale() computes them for s (a pass
+// over the matrices, |K| |s|; for a new matrix, not `same_matrix` (that of the last call with
+// `work`), |K| 1 from the same pass); backward_error() is the error of a residual laid out as
 // kkt_residual_rhs's against them, one pass over the vectors (NaN if the residual is not
 // finite). Refinement changes s by far less than s, so a refiner computes the scale once per
 // solve and tests each refined residual against it. kkt_residual_backward() is
@@ -152,10 +152,9 @@ double max_abs_rhs(const StageQp& qp);
 struct BackwardErrorWork {
   BackwardErrorWork() = default;
   explicit BackwardErrorWork(const StageQp& shape);  // buffers for QPs of this shape
-  // The denominators, laid out as a residual; |K| 1 (kept for the same matrix); all ones (for
-  // |K| 1); the p rows' |rhs| (summed over the stages).
+  // The denominators, laid out as a residual; |K| 1 (kept for the same matrix); the p rows'
+  // |rhs| (summed over the stages).
   StageQp scale, rows;
-  QpSolution ones;
   Eigen::VectorXd p_rhs;
 };
 void backward_error_scale(const StageQp& qp, const QpSolution& s, BackwardErrorWork& work,
