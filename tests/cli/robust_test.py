@@ -25,8 +25,9 @@ import subprocess
 import sys
 import time
 
-# A solve that runs far longer than the test waits: B4's hanging chain, n = 8 (> 10 s).
-LONG = "benchmarks/problems/hanging_chain_n8.yaml"
+# A solve that runs far longer than the test waits: B4's hanging chain, n = 16 (about 20 s with
+# Ipopt; n = 8 took 1.9 s on one machine, within the 2 s time limit of case_time_limit).
+LONG = "benchmarks/problems/hanging_chain_n16.yaml"
 ITER_ROW = re.compile(r"^\s*(\d+)r?\s+([-+]?\d\.\d+e[-+]\d+)\s")
 
 
