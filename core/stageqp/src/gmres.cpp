@@ -7,6 +7,8 @@
 
 #include <Eigen/Dense>
 
+#include "shape.hpp"
+
 namespace belay::stageqp {
 
 namespace {
@@ -66,23 +68,9 @@ void GmresRefiner::unpack_rhs(const Eigen::Ref<const Eigen::VectorXd>& from, Sta
   to[0].h.tail(np) = from.segment(at, np);
 }
 
-namespace {
-// A solution's vectors in the flattened order: x_k, u_k, lambda_k, nu_k per stage, then p.
-template <class Sol, class F>
-void each_vector(Sol& s, F&& f) {
-  for (std::size_t k = 0; k < s.x.size(); ++k) {
-    f(s.x[k]);
-    f(s.u[k]);
-    if (k < s.lambda.size()) f(s.lambda[k]);
-    f(s.nu[k]);
-  }
-  f(s.p);
-}
-}  // namespace
-
 void GmresRefiner::pack_solution(const QpSolution& from, Eigen::Ref<Eigen::VectorXd> to) const {
   Eigen::Index at = 0;
-  each_vector(from, [&](const Eigen::VectorXd& v) {
+  detail::each_solution_vector(from, [&](const Eigen::VectorXd& v) {
     to.segment(at, v.size()) = v;
     at += v.size();
   });
@@ -146,7 +134,7 @@ int GmresRefiner::cycle(const StageQp& qp, KktSolver& kkt, QpSolution& s, double
   if (!w_.allFinite()) return solves;
   // s += c.
   Eigen::Index at = 0;
-  each_vector(s, [&](Eigen::VectorXd& v) {
+  detail::each_solution_vector(s, [&](Eigen::VectorXd& v) {
     v += w_.segment(at, v.size());
     at += v.size();
   });

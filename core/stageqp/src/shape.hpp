@@ -1,4 +1,5 @@
-// Internal: the check that a QP handed to a solver has the shape the solver was made for.
+// Internal: the check that a QP handed to a solver has the shape the solver was made for, and the
+// order in which a solution's vectors are walked.
 #pragma once
 
 #include <stdexcept>
@@ -69,6 +70,19 @@ inline void check_solution(const char* who, const StageQp& qp, const QpSolution&
     if (k + 1 < qp.n_stages()) size("lambda", k, s.lambda[i].size(), qp.dims(k + 1).nx);
   }
   size("p", 0, s.p.size(), qp.np());
+}
+
+// f(v) for each of a solution's vectors in the flattened order: x_k, u_k, lambda_k, nu_k per
+// stage, then p (GmresRefiner's layout of a solution).
+template <class Sol, class F>
+void each_solution_vector(Sol& s, F&& f) {
+  for (std::size_t k = 0; k < s.x.size(); ++k) {
+    f(s.x[k]);
+    f(s.u[k]);
+    if (k < s.lambda.size()) f(s.lambda[k]);
+    f(s.nu[k]);
+  }
+  f(s.p);
 }
 
 }  // namespace belay::stageqp::detail

@@ -177,24 +177,19 @@ void kkt_times_plus(const StageQp& qp, const QpSolution& s, StageQp& out, bool w
 }
 }  // namespace
 
-namespace {
-// The largest |entry| of a solution's vectors.
-double max_abs_solution(const QpSolution& s) {
-  double v = 0;
-  auto take = [&v](const Eigen::VectorXd& e) {
-    if (e.size() > 0) v = std::max(v, e.cwiseAbs().maxCoeff());
-  };
-  for (const auto* vs : {&s.x, &s.u, &s.lambda, &s.nu})
-    for (const Eigen::VectorXd& e : *vs) take(e);
-  take(s.p);
-  return v;
-}
-}  // namespace
-
 BackwardErrorWork::BackwardErrorWork(const StageQp& shape)
     : scale(shape.all_dims(), shape.np()), rows(shape.all_dims(), shape.np()), p_rhs(shape.np()) {}
 
 namespace {
+// The largest |entry| of a solution's vectors.
+double max_abs_solution(const QpSolution& s) {
+  double v = 0;
+  detail::each_solution_vector(s, [&v](const Eigen::VectorXd& e) {
+    if (e.size() > 0) v = std::max(v, e.cwiseAbs().maxCoeff());
+  });
+  return v;
+}
+
 // c += |M| |v| and c_j += |M_j|' |v|, column by column: no copy of |M| (a copy would double the
 // memory a product streams through, which on B4's QPs, 9 MB, no longer fits the cache). With
 // W also d += |M| 1 (d_j += sum |M_j|), from the same pass over M: each column is read from
@@ -271,9 +266,9 @@ void kkt_abs_scale(const StageQp& qp, const QpSolution& s, StageQp& cq, StageQp&
 }
 }  // namespace
 
-void backward_error_scale(const StageQp& qp, const QpSolution& s, BackwardErrorWork& work,
-                          bool same_matrix) {
-  detail::check_solution("backward_error_scale", qp, s);
+namespace {
+// backward_error_scale without the check of s's shape (its callers have made it).
+void scale_for(const StageQp& qp, const QpSolution& s, BackwardErrorWork& work, bool same_matrix) {
   if (same_matrix)
     kkt_abs_scale<false>(qp, s, work.scale, work.rows);
   else
@@ -305,6 +300,13 @@ void backward_error_scale(const StageQp& qp, const QpSolution& s, BackwardErrorW
     finish(c.g, d.g, qp[k].g);
   }
 }
+}  // namespace
+
+void backward_error_scale(const StageQp& qp, const QpSolution& s, BackwardErrorWork& work,
+                          bool same_matrix) {
+  detail::check_solution("backward_error_scale", qp, s);
+  scale_for(qp, s, work, same_matrix);
+}
 
 double backward_error(const StageQp& residual, const BackwardErrorWork& work) {
   if (residual.n_stages() != work.scale.n_stages())
@@ -335,7 +337,7 @@ double kkt_residual_backward(const StageQp& qp, const QpSolution& s, StageQp& ou
                              BackwardErrorWork& work, bool same_matrix) {
   detail::check_solution("kkt_residual_backward", qp, s);
   kkt_times_plus(qp, s, out, true);
-  backward_error_scale(qp, s, work, same_matrix);
+  scale_for(qp, s, work, same_matrix);
   return backward_error(out, work);
 }
 

@@ -530,7 +530,7 @@ double Method::solve_refined() {
     const stageqp::GmresRefiner::Outcome g =
         sy.gmres.refine(*qp_, *kkt_, *sol_, floor, o_.max_refinement_steps,
                         o_.refinement_backward_tol, sy.backward_seen);
-    if (g.initial_backward > 0) sy.backward_seen = true;
+    if (o_.refinement_backward_tol > 0) sy.backward_seen = true;  // |K| 1 is in the refiner
     n_gmres_solves_ += g.solves;
     if (o_.print_level >= 10) {
       char buf[160];
