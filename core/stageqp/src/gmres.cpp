@@ -152,16 +152,18 @@ GmresRefiner::Outcome GmresRefiner::refine(const StageQp& qp, KktSolver& kkt, Qp
   // an earlier s: they move by about the corrections' relative size, which is about the
   // backward error's. Recomputed only after a cycle that started above 1e-6 (a solve far from
   // K's: a rank decision, a nearby matrix's factorization).
-  if (test) backward_error_scale(qp, s, scale_, same_matrix);
-  auto residual = [&] {
-    kkt_residual_rhs(qp, s, work_);
-    if (test) {
-      if (out.backward > 1e-6) backward_error_scale(qp, s, scale_, true);
-      out.backward = backward_error(work_, scale_);
+  // With new denominators the residual and they come from one pass over the stages
+  // (kkt_residual_backward: a stage's matrices are still in the cache for the second use).
+  auto residual = [&](bool new_scale, bool same) {
+    if (test && new_scale) {
+      out.backward = kkt_residual_backward(qp, s, work_, scale_, same);
+    } else {
+      kkt_residual_rhs(qp, s, work_);
+      if (test) out.backward = backward_error(work_, scale_);
     }
     return max_abs_rhs(work_);
   };
-  out.initial = out.residual = residual();
+  out.initial = out.residual = residual(true, same_matrix);
   out.initial_backward = out.backward;
   if (!(out.residual > tol)) return out;  // (a NaN residual is not refined either)
   if (test && out.backward <= backward_tol) return out;
@@ -174,8 +176,13 @@ GmresRefiner::Outcome GmresRefiner::refine(const StageQp& qp, KktSolver& kkt, Qp
         backward_tol > 0 && out.backward > 0 ? std::min(1.0, backward_tol / out.backward) : 0;
     const int made = cycle(qp, kkt, s, tol, reduction, max_solves - out.solves);
     out.solves += made;
-    const double res = residual();
-    if (!(res < out.residual)) {  // no progress (round-off's floor): keep the best iterate
+    const double res = residual(out.backward > 1e-6, true);
+    // Progress is measured by what the refinement aims at. With the backward test that is the
+    // backward error, not the largest residual: where rows of very different scales meet, the
+    // largest residual is that of the large rows' round-off, which a correction moves up or down
+    // by a few ulps while it reduces the small rows' error by orders of magnitude.
+    const bool progress = test ? out.backward < best_backward : res < out.residual;
+    if (!progress) {  // no progress (round-off's floor): keep the best iterate
       s = best_;
       out.backward = best_backward;
       break;

@@ -40,8 +40,9 @@ class GmresRefiner {
   // Improves s, a solution of qp computed with kkt's last factorization (of qp's matrix or of a
   // nearby one), until its KKT residual is at most tol, or its componentwise backward error
   // (kkt_residual_backward()) at most backward_tol (> 0; 0: not tested), or max_solves further
-  // solves were made (restarting every `restart` of them). s is replaced only by an iterate with a
-  // smaller residual, so the result is never worse than s. kkt's factorization must be `correct`.
+  // solves were made (restarting every `restart` of them). s is replaced only by a better
+  // iterate, so the result is never worse than s: one with a smaller backward error when
+  // backward_tol > 0, with a smaller residual otherwise. kkt's factorization must be `correct`.
   //
   // The backward error is what refinement can lower: once it is at round-off (a few eps), the
   // residual that is left is the round-off of K s itself, and further solves only shuffle it.
