@@ -152,9 +152,12 @@ TEST_CASE("kkt_residual_backward: a solve's backward error does not grow with th
     s.x[4](1) *= 1 + 1e-8;
     CHECK(kkt_residual_backward(qp, s, out, work, true) > 1e-10);
   }
-  CHECK(res[1] > 1e3 * res[0]);
-  CHECK(w[1] < 3 * w[0]);
-  CHECK(w[0] < 3 * w[1]);
+  // The residual grows by orders of magnitude (2300x in the portable build, 470x in the
+  // x86-64-v3 build, whose FMAs round the solve differently), the backward error by a few times
+  // at most (1.0x and 3.0x).
+  CHECK(res[1] > 100 * res[0]);
+  CHECK(w[1] < 10 * w[0]);
+  CHECK(w[0] < 10 * w[1]);
 }
 
 TEST_CASE("kkt_residual_backward measures a row whose terms cancel normwise",

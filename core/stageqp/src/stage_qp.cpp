@@ -123,57 +123,66 @@ Eigen::VectorXd& scratch(Eigen::Index n) {
 }  // namespace
 
 namespace {
-// K s, plus qp's vectors if with_rhs: the two public functions below.
-void kkt_times_plus(const StageQp& qp, const QpSolution& s, StageQp& out, bool with_rhs) {
+// Stage k's part of K s, plus qp's vectors if with_rhs (kkt_residual_rhs and kkt_product below);
+// its p rows are not yet summed: sum_p_rows() does that once every stage is done.
+void kkt_times_plus_stage(const StageQp& qp, const QpSolution& s, StageQp& out, bool with_rhs,
+                          int k) {
   const int n = qp.n_stages();
   const int np = qp.np();
-  for (int k = 0; k < n; ++k) {
-    const auto i = static_cast<std::size_t>(k);
-    const StageDims& d = qp.dims(k);
-    const QpStage& st = qp[k];
-    QpStage& o = out[k];
-    // H [x; u; p] by column blocks: no temporary for the stacked vector (this runs in every
-    // refinement step of the interior-point solver).
-    if (d.nx > 0)
-      o.h.noalias() = st.H.leftCols(d.nx) * s.x[i];
-    else
-      o.h.setZero();
-    if (d.nu > 0) o.h.noalias() += st.H.middleCols(d.nx, d.nu) * s.u[i];
-    if (np > 0) o.h.noalias() += st.H.rightCols(np) * s.p;
-    if (with_rhs) o.h += st.h;
-    // The sums of two products below are evaluated as Eigen evaluates them in one expression
-    // (each product on its own, then added elementwise in order), but with the second product
-    // in a buffer of this thread's that grows once, instead of a temporary per call.
-    if (d.ng > 0) {
-      o.h.noalias() += st.G.transpose() * s.nu[i];
-      Eigen::VectorXd& t = scratch(d.ng);
-      o.g.noalias() = st.G.leftCols(d.nx) * s.x[i];
-      t.head(d.ng).noalias() = st.G.middleCols(d.nx, d.nu) * s.u[i];
-      o.g += t.head(d.ng);
-      if (with_rhs) o.g += st.g;
-      if (np > 0) o.g.noalias() += st.G.rightCols(np) * s.p;
-    }
-    if (k + 1 < n) {
-      o.h.head(d.nx).noalias() += st.A.transpose() * s.lambda[i];
-      o.h.segment(d.nx, d.nu).noalias() += st.B.transpose() * s.lambda[i];
-      if (np > 0) o.h.tail(np).noalias() += st.P.transpose() * s.lambda[i];
-      const auto nb = static_cast<Eigen::Index>(o.b.size());
-      Eigen::VectorXd& t = scratch(nb);
-      o.b.noalias() = st.A * s.x[i];
-      t.head(nb).noalias() = st.B * s.u[i];
-      o.b += t.head(nb);
-      if (with_rhs) o.b += st.b;
-      o.b -= s.x[i + 1];
-      if (np > 0) o.b.noalias() += st.P * s.p;
-    }
-    if (k > 0) o.h.head(d.nx) -= s.lambda[i - 1];
+  const auto i = static_cast<std::size_t>(k);
+  const StageDims& d = qp.dims(k);
+  const QpStage& st = qp[k];
+  QpStage& o = out[k];
+  // H [x; u; p] by column blocks: no temporary for the stacked vector (this runs in every
+  // refinement step of the interior-point solver).
+  if (d.nx > 0)
+    o.h.noalias() = st.H.leftCols(d.nx) * s.x[i];
+  else
+    o.h.setZero();
+  if (d.nu > 0) o.h.noalias() += st.H.middleCols(d.nx, d.nu) * s.u[i];
+  if (np > 0) o.h.noalias() += st.H.rightCols(np) * s.p;
+  if (with_rhs) o.h += st.h;
+  // The sums of two products below are evaluated as Eigen evaluates them in one expression
+  // (each product on its own, then added elementwise in order), but with the second product
+  // in a buffer of this thread's that grows once, instead of a temporary per call.
+  if (d.ng > 0) {
+    o.h.noalias() += st.G.transpose() * s.nu[i];
+    Eigen::VectorXd& t = scratch(d.ng);
+    o.g.noalias() = st.G.leftCols(d.nx) * s.x[i];
+    t.head(d.ng).noalias() = st.G.middleCols(d.nx, d.nu) * s.u[i];
+    o.g += t.head(d.ng);
+    if (with_rhs) o.g += st.g;
+    if (np > 0) o.g.noalias() += st.G.rightCols(np) * s.p;
   }
-  // The p rows are summed over the stages: their residual once, at stage 0.
+  if (k + 1 < n) {
+    o.h.head(d.nx).noalias() += st.A.transpose() * s.lambda[i];
+    o.h.segment(d.nx, d.nu).noalias() += st.B.transpose() * s.lambda[i];
+    if (np > 0) o.h.tail(np).noalias() += st.P.transpose() * s.lambda[i];
+    const auto nb = static_cast<Eigen::Index>(o.b.size());
+    Eigen::VectorXd& t = scratch(nb);
+    o.b.noalias() = st.A * s.x[i];
+    t.head(nb).noalias() = st.B * s.u[i];
+    o.b += t.head(nb);
+    if (with_rhs) o.b += st.b;
+    o.b -= s.x[i + 1];
+    if (np > 0) o.b.noalias() += st.P * s.p;
+  }
+  if (k > 0) o.h.head(d.nx) -= s.lambda[i - 1];
+}
+
+// The p rows are summed over the stages: their residual once, at stage 0.
+void sum_p_rows(StageQp& out) {
+  const int np = out.np();
   if (np > 0)
-    for (int k = 1; k < n; ++k) {
+    for (int k = 1; k < out.n_stages(); ++k) {
       out[0].h.tail(np) += out[k].h.tail(np);
       out[k].h.tail(np).setZero();
     }
+}
+
+void kkt_times_plus(const StageQp& qp, const QpSolution& s, StageQp& out, bool with_rhs) {
+  for (int k = 0; k < qp.n_stages(); ++k) kkt_times_plus_stage(qp, s, out, with_rhs, k);
+  sum_p_rows(out);
 }
 }  // namespace
 
@@ -211,68 +220,65 @@ void add_abs_transposed_product(const M& m, const V& v, C&& c, D&& d) {
   }
 }
 
-// |K| |s| + |rhs| in cq and, with W, |K| 1 in rq, laid out as kkt_residual_rhs's residual (the
-// p rows summed at stage 0). One pass over the matrices for both.
+// Stage k's |K| |s| + |rhs| in cq and, with W, |K| 1 in rq, laid out as kkt_residual_rhs's
+// residual (the p rows then summed at stage 0 by sum_p_rows). One pass over the matrices for both.
 template <bool W>
-void kkt_abs_scale(const StageQp& qp, const QpSolution& s, StageQp& cq, StageQp& rq) {
+void kkt_abs_scale_stage(const StageQp& qp, const QpSolution& s, StageQp& cq, StageQp& rq, int k) {
   const int n = qp.n_stages();
   const int np = qp.np();
-  for (int k = 0; k < n; ++k) {
-    const auto i = static_cast<std::size_t>(k);
-    const StageDims& d = qp.dims(k);
-    const QpStage& st = qp[k];
-    QpStage& c = cq[k];
-    QpStage& r = rq[k];  // not written unless W
-    c.h = st.h.cwiseAbs();
-    c.g = st.g.cwiseAbs();
-    if constexpr (W) {
-      r.h.setZero();
-      r.g.setZero();
-    }
-    add_abs_product<W>(st.H.leftCols(d.nx), s.x[i], c.h, r.h);
-    add_abs_product<W>(st.H.middleCols(d.nx, d.nu), s.u[i], c.h, r.h);
-    add_abs_product<W>(st.H.rightCols(np), s.p, c.h, r.h);
-    if (d.ng > 0) {
-      add_abs_transposed_product<W>(st.G, s.nu[i], c.h, r.h);
-      add_abs_product<W>(st.G.leftCols(d.nx), s.x[i], c.g, r.g);
-      add_abs_product<W>(st.G.middleCols(d.nx, d.nu), s.u[i], c.g, r.g);
-      add_abs_product<W>(st.G.rightCols(np), s.p, c.g, r.g);
-    }
-    if (k + 1 < n) {
-      add_abs_transposed_product<W>(st.A, s.lambda[i], c.h.head(d.nx), r.h.head(d.nx));
-      add_abs_transposed_product<W>(st.B, s.lambda[i], c.h.segment(d.nx, d.nu),
-                                    r.h.segment(d.nx, d.nu));
-      add_abs_transposed_product<W>(st.P, s.lambda[i], c.h.tail(np), r.h.tail(np));
-      c.b = s.x[i + 1].cwiseAbs() + st.b.cwiseAbs();  // the -I on x_{k+1}
-      if constexpr (W) r.b.setOnes();
-      add_abs_product<W>(st.A, s.x[i], c.b, r.b);
-      add_abs_product<W>(st.B, s.u[i], c.b, r.b);
-      add_abs_product<W>(st.P, s.p, c.b, r.b);
-    }
-    if (k > 0) {  // the -I on lambda_{k-1}
-      c.h.head(d.nx) += s.lambda[i - 1].cwiseAbs();
-      if constexpr (W) r.h.head(d.nx).array() += 1.0;
-    }
+  const auto i = static_cast<std::size_t>(k);
+  const StageDims& d = qp.dims(k);
+  const QpStage& st = qp[k];
+  QpStage& c = cq[k];
+  QpStage& r = rq[k];  // not written unless W
+  c.h = st.h.cwiseAbs();
+  c.g = st.g.cwiseAbs();
+  if constexpr (W) {
+    r.h.setZero();
+    r.g.setZero();
   }
-  if (np > 0)
-    for (int k = 1; k < n; ++k) {
-      cq[0].h.tail(np) += cq[k].h.tail(np);
-      cq[k].h.tail(np).setZero();
-      if constexpr (W) {
-        rq[0].h.tail(np) += rq[k].h.tail(np);
-        rq[k].h.tail(np).setZero();
-      }
-    }
+  add_abs_product<W>(st.H.leftCols(d.nx), s.x[i], c.h, r.h);
+  add_abs_product<W>(st.H.middleCols(d.nx, d.nu), s.u[i], c.h, r.h);
+  add_abs_product<W>(st.H.rightCols(np), s.p, c.h, r.h);
+  if (d.ng > 0) {
+    add_abs_transposed_product<W>(st.G, s.nu[i], c.h, r.h);
+    add_abs_product<W>(st.G.leftCols(d.nx), s.x[i], c.g, r.g);
+    add_abs_product<W>(st.G.middleCols(d.nx, d.nu), s.u[i], c.g, r.g);
+    add_abs_product<W>(st.G.rightCols(np), s.p, c.g, r.g);
+  }
+  if (k + 1 < n) {
+    add_abs_transposed_product<W>(st.A, s.lambda[i], c.h.head(d.nx), r.h.head(d.nx));
+    add_abs_transposed_product<W>(st.B, s.lambda[i], c.h.segment(d.nx, d.nu),
+                                  r.h.segment(d.nx, d.nu));
+    add_abs_transposed_product<W>(st.P, s.lambda[i], c.h.tail(np), r.h.tail(np));
+    c.b = s.x[i + 1].cwiseAbs() + st.b.cwiseAbs();  // the -I on x_{k+1}
+    if constexpr (W) r.b.setOnes();
+    add_abs_product<W>(st.A, s.x[i], c.b, r.b);
+    add_abs_product<W>(st.B, s.u[i], c.b, r.b);
+    add_abs_product<W>(st.P, s.p, c.b, r.b);
+  }
+  if (k > 0) {  // the -I on lambda_{k-1}
+    c.h.head(d.nx) += s.lambda[i - 1].cwiseAbs();
+    if constexpr (W) r.h.head(d.nx).array() += 1.0;
+  }
 }
 }  // namespace
 
 namespace {
-// backward_error_scale without the check of s's shape (its callers have made it).
-void scale_for(const StageQp& qp, const QpSolution& s, BackwardErrorWork& work, bool same_matrix) {
+// Stage k's |K| |s| + |rhs| (and |K| 1 unless same_matrix) into work.
+void scale_stage(const StageQp& qp, const QpSolution& s, BackwardErrorWork& work, bool same_matrix,
+                 int k) {
   if (same_matrix)
-    kkt_abs_scale<false>(qp, s, work.scale, work.rows);
+    kkt_abs_scale_stage<false>(qp, s, work.scale, work.rows, k);
   else
-    kkt_abs_scale<true>(qp, s, work.scale, work.rows);
+    kkt_abs_scale_stage<true>(qp, s, work.scale, work.rows, k);
+}
+
+// After every stage's scale_stage(): the p rows summed, and the cancelling rows' fallback.
+void finish_scale(const StageQp& qp, const QpSolution& s, BackwardErrorWork& work,
+                  bool same_matrix) {
+  sum_p_rows(work.scale);
+  if (!same_matrix) sum_p_rows(work.rows);
   const double smax = max_abs_solution(s);
   const double tau = 1000.0 * (qp.n_var() + qp.n_row()) * std::numeric_limits<double>::epsilon();
   using Seg = Eigen::Ref<const Eigen::VectorXd>;
@@ -299,6 +305,12 @@ void scale_for(const StageQp& qp, const QpSolution& s, BackwardErrorWork& work, 
     finish(c.b, d.b, qp[k].b);
     finish(c.g, d.g, qp[k].g);
   }
+}
+
+// backward_error_scale without the check of s's shape (its callers have made it).
+void scale_for(const StageQp& qp, const QpSolution& s, BackwardErrorWork& work, bool same_matrix) {
+  for (int k = 0; k < qp.n_stages(); ++k) scale_stage(qp, s, work, same_matrix, k);
+  finish_scale(qp, s, work, same_matrix);
 }
 }  // namespace
 
@@ -336,8 +348,14 @@ double backward_error(const StageQp& residual, const BackwardErrorWork& work) {
 double kkt_residual_backward(const StageQp& qp, const QpSolution& s, StageQp& out,
                              BackwardErrorWork& work, bool same_matrix) {
   detail::check_solution("kkt_residual_backward", qp, s);
-  kkt_times_plus(qp, s, out, true);
-  scale_for(qp, s, work, same_matrix);
+  // Stage by stage, the residual and then the scale: the second pass over a stage's matrices
+  // finds them in the cache (the bits are those of the two passes one after the other).
+  for (int k = 0; k < qp.n_stages(); ++k) {
+    kkt_times_plus_stage(qp, s, out, true, k);
+    scale_stage(qp, s, work, same_matrix, k);
+  }
+  sum_p_rows(out);
+  finish_scale(qp, s, work, same_matrix);
   return backward_error(out, work);
 }
 
@@ -364,6 +382,10 @@ double max_abs_rhs(const StageQp& qp) {
 void kkt_product(const StageQp& qp, const QpSolution& s, StageQp& out) {
   detail::check_solution("kkt_product", qp, s);
   kkt_times_plus(qp, s, out, false);
+}
+
+const char* build_target() {
+  return BELAY_STAGEQP_BUILD;
 }
 
 }  // namespace belay::stageqp

@@ -1295,8 +1295,8 @@ void Method::print_header() {
   for (bool f : fixed_) nfix += f ? 1 : 0;
   std::snprintf(buf, sizeof buf,
                 "belay riccati interior point: %d variables (%d fixed), %d rows (%d inequality), "
-                "%d stages, KKT solver %s\n\n",
-                n_, nfix, m_, ms_, s_.n_stages(), o_.kkt_solver.c_str());
+                "%d stages, KKT solver %s (core/stageqp: %s build)\n\n",
+                n_, nfix, m_, ms_, s_.n_stages(), o_.kkt_solver.c_str(), stageqp::build_target());
   say(buf);
   say("iter    objective    inf_pr   inf_du lg(mu)  ||d||  lg(rg) alpha_du alpha_pr  ls\n");
 }

@@ -163,4 +163,10 @@ double backward_error(const StageQp& residual, const BackwardErrorWork& work);
 double kkt_residual_backward(const StageQp& qp, const QpSolution& s, StageQp& out,
                              BackwardErrorWork& work, bool same_matrix = false);
 
+// Which build of this library the program runs: "portable", "x86-64-v3" (the build that the
+// dynamic loader takes from glibc-hwcaps/x86-64-v3/ on a CPU with AVX2 and FMA,
+// core/stageqp/CMakeLists.txt) or the -march of a build for one CPU. Its round-off differs from
+// the portable build's (FMA), so a solver's log says which one it used.
+const char* build_target();
+
 }  // namespace belay::stageqp
