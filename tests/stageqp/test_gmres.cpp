@@ -140,7 +140,7 @@ TEST_CASE("GmresRefiner restarts, stops at its budget and never returns a worse 
     GmresRefiner gm(pr.qp, 5);
     const auto o = gm.refine(pr.qp, near, s, 1e-12, 0);
     CHECK(o.solves == 0);
-    CHECK(o.residual == Approx(r0).epsilon(1e-12));  // (kkt_residual sums in another order)
+    CHECK(o.residual == r0);
     CHECK(max_diff(s, s0) == 0.0);
   }
   SECTION("already below tol: no solve") {
