@@ -35,6 +35,15 @@ target_compile_options(belay_warnings INTERFACE -Wall -Wextra -Wpedantic
   $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-restrict>)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+# Eigen's alignment and allocator, the same for every belay target and consumer: public compile
+# definitions of the libraries whose Eigen objects cross their boundary (core/sym, models/rbd,
+# core/stageqp) and belay.pc's Cflags, so that code built with other -march flags (a consumer's
+# -march=native, core/stageqp's x86-64-v3 build) allocates and frees alike. The alignment alone
+# does not do it: with AVX Eigen still aligns its allocations to 32 bytes (its default alignment
+# is the ideal one), by over-allocating with malloc and keeping the original pointer before the
+# block; where 16 bytes suffice it calls malloc and free directly, and freeing one kind of block
+# the other way corrupts the heap. Eigen's own allocator everywhere frees either kind.
+set(BELAY_EIGEN_DEFINITIONS EIGEN_MAX_ALIGN_BYTES=16 EIGEN_MALLOC_ALREADY_ALIGNED=0)
 
 # belay_add_library(<name> <dir>): a module library with public headers in <dir>/include.
 function(belay_add_library name)
@@ -112,5 +121,7 @@ get_property(belay_libs GLOBAL PROPERTY BELAY_LIBRARIES)
 list(REVERSE belay_libs)  # higher layers first, as the linker wants them
 list(TRANSFORM belay_libs PREPEND "-l" OUTPUT_VARIABLE belay_pc_libs)
 list(JOIN belay_pc_libs " " BELAY_PC_LIBS)
+list(TRANSFORM BELAY_EIGEN_DEFINITIONS PREPEND "-D" OUTPUT_VARIABLE belay_pc_eigen)
+list(JOIN belay_pc_eigen " " BELAY_PC_EIGEN_CFLAGS)
 configure_file(cmake/belay.pc.in ${CMAKE_CURRENT_BINARY_DIR}/belay.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/belay.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

@@ -9,10 +9,10 @@ belay_add_library(stageqp
     src/small_gemm.cpp
     src/gmres.cpp
   PUBLIC_DEPS Eigen3::Eigen)
-# Eigen's alignment and allocator as core/sym pins them (core/sym/CMakeLists.txt): the matrices of
-# a StageQp are allocated by one library and freed by another, built for another CPU.
-target_compile_definitions(belay_stageqp PUBLIC EIGEN_MAX_ALIGN_BYTES=16
-                           EIGEN_MALLOC_ALREADY_ALIGNED=0)
+# Eigen's alignment and allocator pinned (BELAY_EIGEN_DEFINITIONS, the top-level CMakeLists.txt):
+# the matrices of a StageQp are allocated by one library and freed by another, built for another
+# CPU.
+target_compile_definitions(belay_stageqp PUBLIC ${BELAY_EIGEN_DEFINITIONS})
 
 # libxsmm's code generator (Debian's libxsmm-dev: static libraries only) for the recursion's
 # small products (src/small_gemm.hpp): only libxsmmgen, which generates a kernel's machine code
@@ -60,7 +60,7 @@ set_property(GLOBAL PROPERTY BELAY_STAGEQP_BUILD "${stageqp_build}")  # (tests/s
 # glibc-hwcaps/x86-64-v3/ with the same soname: on a CPU that has them the dynamic loader picks it
 # for every program and plugin that links libbelay_stageqp (glibc >= 2.33; Debian 12 has 2.36),
 # anywhere else the portable one. The sweeps, products and refinement of a KKT solve are bound by
-# SSE2's two doubles per instruction in the portable build (docs/performance.md, "The KKT solve
+# SSE2's two doubles per instruction in the portable build (docs/performance.md, "core/stageqp
 # for x86-64-v3"). Eigen's alignment and allocator are pinned as in the portable build (above), so
 # that matrices allocated by one build are freed by the other; and the library exports only
 # belay's symbols (exports.map), so that neither binds to the other's Eigen instantiations.
@@ -81,8 +81,8 @@ if(BELAY_STAGEQP_HWCAPS)
     LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/glibc-hwcaps/x86-64-v3)
   target_include_directories(belay_stageqp_x86_64_v3 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
   target_compile_options(belay_stageqp_x86_64_v3 PRIVATE -march=x86-64-v3)
-  target_compile_definitions(belay_stageqp_x86_64_v3 PRIVATE EIGEN_MAX_ALIGN_BYTES=16
-                             EIGEN_MALLOC_ALREADY_ALIGNED=0 BELAY_STAGEQP_BUILD="x86-64-v3")
+  target_compile_definitions(belay_stageqp_x86_64_v3 PRIVATE ${BELAY_EIGEN_DEFINITIONS}
+                             BELAY_STAGEQP_BUILD="x86-64-v3")
   target_link_libraries(belay_stageqp_x86_64_v3 PUBLIC Eigen3::Eigen PRIVATE belay_warnings)
   belay_stageqp_setup(belay_stageqp_x86_64_v3)
   # Built with the portable library, so that whatever links that finds the variant beside it.

@@ -9,6 +9,6 @@ belay_add_library(rbd
     src/urdf.cpp
   PUBLIC_DEPS Eigen3::Eigen
   PRIVATE_DEPS PkgConfig::URDFDOM PkgConfig::TINYXML)
-# Eigen's alignment and allocator as core/sym pins them (core/sym/CMakeLists.txt): a Model's
-# matrices are allocated here and freed by the plugins and programs that use it.
-target_compile_definitions(belay_rbd PUBLIC EIGEN_MAX_ALIGN_BYTES=16 EIGEN_MALLOC_ALREADY_ALIGNED=0)
+# Eigen's alignment and allocator pinned (BELAY_EIGEN_DEFINITIONS, the top-level CMakeLists.txt):
+# a Model's matrices are allocated here and freed by the plugins and programs that use it.
+target_compile_definitions(belay_rbd PUBLIC ${BELAY_EIGEN_DEFINITIONS})
