@@ -16,7 +16,8 @@ if(TARGET models_rope_biped)
     BELAY_TEST_URDF="${PROJECT_SOURCE_DIR}/models/rope_biped/urdf/rope_biped.urdf"
     BELAY_TEST_MINI_JUMP="${PROJECT_SOURCE_DIR}/tests/cli/data/mini_jump.yaml"
     BELAY_TEST_MINI_JUMP_REGULARIZED="${PROJECT_SOURCE_DIR}/tests/cli/data/mini_jump_regularized.yaml"
-    BELAY_TEST_MINI_JUMP_IMPROVED="${PROJECT_SOURCE_DIR}/tests/cli/data/mini_jump_improved.yaml")
+    BELAY_TEST_MINI_JUMP_IMPROVED="${PROJECT_SOURCE_DIR}/tests/cli/data/mini_jump_improved.yaml"
+    BELAY_TEST_MINI_JUMP_MRP="${PROJECT_SOURCE_DIR}/tests/cli/data/mini_jump_mrp.yaml")
 endif()
 
 # The formula model (models/formula): its variables, dynamics against the C++ cart-pole, errors,

@@ -131,9 +131,9 @@ TEST_CASE("rope_biped: variables, bounds, actuation", "[models][rope_biped]") {
   CHECK_THROWS_WITH(r.v_index("knee"), Contains("rope_ball_x"));
   CHECK_THROWS_WITH(r.force_index("hand"), Contains("left, right, rope"));
   CHECK(r.quantities() ==
-        std::vector<std::string>{"tau", "com", "left_foot_position", "left_foot_velocity",
-                                 "right_foot_position", "right_foot_velocity", "anchor_position",
-                                 "anchor_velocity", "master_point_position",
+        std::vector<std::string>{"tau", "com", "base_quaternion", "left_foot_position",
+                                 "left_foot_velocity", "right_foot_position", "right_foot_velocity",
+                                 "anchor_position", "anchor_velocity", "master_point_position",
                                  "master_point_velocity", "base_position", "base_velocity"});
 }
 
@@ -325,6 +325,143 @@ TEST_CASE("rope_biped: normalize_quaternion evaluates kinematics at the unit qua
   xv.segment(3, 4) *= 1.3;  // same rotation, not unit
   CHECK(t(unit.quantity("anchor_position", t.x, t.u), xv, uv).isApprox(p1, 1e-12));
   CHECK_FALSE(t(robot().quantity("anchor_position", t.x, t.u), xv, uv).isApprox(p1, 1e-3));
+}
+
+namespace {
+const models::FloatingBase& mrp_robot() {
+  static const models::FloatingBase r = [] {
+    auto s = models::rope_biped_settings();
+    s.mrp = true;
+    return models::FloatingBase(s);
+  }();
+  return r;
+}
+
+// The states of the quaternion model and of the mrp one at the same configuration and velocity.
+struct SamePoint {
+  Eigen::VectorXd xq = Eigen::VectorXd(33), xm = Eigen::VectorXd(32);
+  SamePoint(const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
+    xq << q, v;
+    xm << mrp_robot().state_configuration(q), v;
+  }
+};
+
+// A random configuration whose quaternion has w >= 0 (the chart's round trip gives that sign).
+Eigen::VectorXd random_q(std::mt19937& rng) {
+  Eigen::VectorXd q = rbd::random_configuration(robot().rbd(), rng);
+  q.head(3) = random_vector(rng, 3, 1.0);
+  if (q[6] < 0) q.segment(3, 4) *= -1;
+  return q;
+}
+}  // namespace
+
+TEST_CASE("rope_biped: orientation mrp has one state fewer and keeps the joints' names",
+          "[models][rope_biped][mrp]") {
+  const auto& r = mrp_robot();
+  CHECK(r.nq() == 16);
+  CHECK(r.nx() == 32);
+  CHECK(r.rbd().nq() == 17);
+  const auto x = r.states();
+  REQUIRE(x.size() == 32);
+  CHECK(x[3].name == "r[0]");
+  CHECK(x[5].name == "r[2]");
+  CHECK(x[3].guess == 0.0);  // the identity
+  CHECK(std::isinf(x[4].lower));
+  CHECK(x.index("q[7]") == 6);
+  CHECK(x.index("q[16]") == 15);
+  CHECK(x[15].upper == 10.0);  // the rope's URDF limit, as before
+  CHECK(x.index("v[0]") == 16);
+  CHECK(x.indices("q").size() == 13);
+  CHECK(x.find("q[3]") < 0);
+  CHECK(r.controls().size() == 25);
+  const auto v = r.visual();
+  REQUIRE(v);
+  CHECK(v->base_quaternion == std::vector<std::string>{"base_quaternion[0]", "base_quaternion[1]",
+                                                       "base_quaternion[2]", "base_quaternion[3]"});
+  CHECK(v->joint_positions.front() == "q[7]");
+  // The configuration's conversion: the rotation vector to first order, errors named.
+  Eigen::VectorXd q = q_nominal();
+  const double phi = 1e-3;
+  q.segment(3, 4) << std::sin(phi / 2), 0, 0, std::cos(phi / 2);
+  const Eigen::VectorXd c = r.state_configuration(q);
+  REQUIRE(c.size() == 16);
+  CHECK(c[3] == Approx(phi).epsilon(1e-6));
+  CHECK(c[15] == 0.3);
+  CHECK(robot().state_configuration(q) == q);
+  q[6] = 2;
+  CHECK_THROWS_WITH(r.state_configuration(q), Contains("has norm"));
+  q.segment(3, 4) << 0, 0, 0, -1;
+  CHECK_THROWS_WITH(r.state_configuration(q), Contains("full turn"));
+  CHECK_THROWS_WITH(r.state_configuration(q.head(16)), Contains("17 numbers"));
+}
+
+TEST_CASE("rope_biped: orientation mrp gives the quaternion model's kinematics and dynamics",
+          "[models][rope_biped][mrp]") {
+  // At the same configuration both models give the same inverse dynamics, points, centre of mass
+  // and base quaternion; the mrp model's ODE moves the configuration as the quaternion model's
+  // does (its rate, mapped through the chart, is the quaternion's rate).
+  std::mt19937 rng(17);
+  Traced tq;
+  sym::VectorX xm = sym::symbols("x", 32);
+  const auto& m = mrp_robot();
+  auto eval = [&](const sym::VectorX& out, const Eigen::VectorXd& xv, const Eigen::VectorXd& uv) {
+    sym::Function f("f", {{"x", xm}, {"u", tq.u}}, {{"out", out}});
+    const auto r = f({stdvec(xv), stdvec(uv)})[0];
+    return Eigen::VectorXd(
+        Eigen::Map<const Eigen::VectorXd>(r.data(), static_cast<Eigen::Index>(r.size())));
+  };
+  const sym::VectorX fq = robot().dynamics(tq.x, tq.u), fm = m.dynamics(xm, tq.u);
+  const sym::VectorX quat_m = m.quantity("base_quaternion", xm, tq.u);
+  for (int trial = 0; trial < 6; ++trial) {
+    const Eigen::VectorXd q = random_q(rng);
+    const SamePoint p(q, random_vector(rng, 16, 2.0));
+    Eigen::VectorXd uv(25);
+    uv << random_vector(rng, 16, 5.0), random_vector(rng, 9, 300.0);
+    check_close(eval(m.tau(xm, tq.u), p.xm, uv), tq(robot().tau(tq.x, tq.u), p.xq, uv), 1e-10);
+    for (const char* name : {"com", "anchor_position", "left_foot_velocity", "base_quaternion"}) {
+      INFO(name);
+      check_close(eval(m.quantity(name, xm, tq.u), p.xm, uv),
+                  tq(robot().quantity(name, tq.x, tq.u), p.xq, uv), 1e-10);
+    }
+    // Rates: position and joints equal; d/dt rho(r) along r' equals rho (x) (omega/2, 0).
+    const Eigen::VectorXd dq = tq(fq, p.xq, uv), dm = eval(fm, p.xm, uv);
+    check_close(dm.head(3), dq.head(3), 1e-10);
+    check_close(dm.segment(6, 10), dq.segment(7, 10), 0);
+    check_close(dm.tail(16), dq.tail(16), 0);
+    const double h = 1e-6;
+    const Eigen::VectorXd fd =
+        (eval(quat_m, p.xm + h * dm, uv) - eval(quat_m, p.xm - h * dm, uv)) / (2 * h);
+    check_close(fd, dq.segment(3, 4), 1e-7);
+  }
+}
+
+TEST_CASE("rope_biped: orientation mrp with the Lie-group step", "[models][rope_biped][mrp]") {
+  // The step on the group from rho(r), mapped back to the chart, is the quaternion model's step.
+  auto sq = models::rope_biped_settings();
+  sq.lie_group = true;
+  auto sm = sq;
+  sm.mrp = true;
+  const models::FloatingBase lq(sq), lm(sm);
+  Traced tq;
+  const sym::VectorX xm = sym::symbols("x", 32);
+  const sym::Expr h = sym::Expr::symbol("h");
+  const sym::VectorX hv = sym::VectorX::Constant(1, h);
+  sym::Function fq("q", {{"x", tq.x}, {"u", tq.u}, {"h", hv}},
+                   {{"n", *lq.discrete_step(tq.x, tq.u, h)}});
+  sym::Function fm("m", {{"x", xm}, {"u", tq.u}, {"h", hv}},
+                   {{"n", *lm.discrete_step(xm, tq.u, h)}});
+  std::mt19937 rng(23);
+  for (int trial = 0; trial < 4; ++trial) {
+    const SamePoint p(random_q(rng), random_vector(rng, 16, 2.0));
+    Eigen::VectorXd uv = Eigen::VectorXd::Zero(25);
+    uv.head(16) = random_vector(rng, 16, 20.0);
+    const auto nq = fq({stdvec(p.xq), stdvec(uv), {0.03}})[0];
+    const auto nm = fm({stdvec(p.xm), stdvec(uv), {0.03}})[0];
+    Eigen::VectorXd next_q = Eigen::Map<const Eigen::VectorXd>(nq.data(), 33);
+    if (next_q[6] < 0) next_q.segment(3, 4) *= -1;  // the same rotation
+    const SamePoint expected(next_q.head(17), next_q.tail(16));
+    check_close(Eigen::Map<const Eigen::VectorXd>(nm.data(), 32), expected.xm, 1e-10);
+  }
 }
 
 TEST_CASE("contact terms: rows, bounds and values", "[models][rope_biped][terms]") {
@@ -542,7 +679,8 @@ TEST_CASE("rope_biped and the contact terms load as plugins", "[models][rope_bip
 TEST_CASE("rope_biped: the rappelling NLP's derivatives equal finite differences",
           "[models][rope_biped][derivatives]") {
   // The short jump of tests/cli/data/mini_jump.yaml (every contact term, the paper's boxes), at
-  // random points near the initial guess: gradient, Jacobian and Lagrangian Hessian.
+  // random points near the initial guess: gradient, Jacobian and Lagrangian Hessian; also with
+  // the Lie-group step and with the orientation as r (mini_jump_mrp.yaml).
   const auto o = plugin::SearchOptions::only({BELAY_TEST_PLUGIN_DIR});
   plugin::Registry registry(o);
   belay::run::Setup s = belay::run::load_setup(BELAY_TEST_MINI_JUMP, {}, registry);
@@ -551,11 +689,20 @@ TEST_CASE("rope_biped: the rappelling NLP's derivatives equal finite differences
   d->nlp().initial_guess(x0);
   std::mt19937 rng(3);
   std::normal_distribution<double> noise(0.0, 1.0);
-  for (int trial = 0; trial < 4; ++trial) {
+  for (int trial = 0; trial < 6; ++trial) {
     if (trial == 2) {  // the same with the Lie-group step in the continuity rows
       s = belay::run::load_setup(BELAY_TEST_MINI_JUMP, {"model.options.integration=lie_group"},
                                  registry);
       d = s.transcription->transcribe(*s.problem, s.integrator);
+    }
+    if (trial >= 4) {  // the base orientation as r (orientation: mrp), with either step
+      s = belay::run::load_setup(BELAY_TEST_MINI_JUMP_MRP,
+                                 {trial == 4 ? "model.options.integration=quaternion_ode"
+                                             : "model.options.integration=lie_group"},
+                                 registry);
+      d = s.transcription->transcribe(*s.problem, s.integrator);
+      x0.resize(static_cast<std::size_t>(d->nlp().n_var()));
+      d->nlp().initial_guess(x0);
     }
     auto& nlp = d->nlp();
     std::vector<double> x = x0;
@@ -657,4 +804,38 @@ TEST_CASE("rope_biped: the short jump without redundant stance rows converges, n
   CHECK(paper["contact_surface"] <= 1e-3);
   paper["contact_surface"] = 0;  // checked above, to 1 mm
   check_replay_holds(paper, 0);
+}
+
+TEST_CASE("rope_biped: the short jump with orientation mrp reaches the quaternion model's optimum",
+          "[models][rope_biped][solve][mrp]") {
+  // mini_jump_improved.yaml in the coordinates r instead of q[3..6]: the same problem, so the
+  // same cost and motion; its replay holds on its own rows.
+  const auto o = plugin::SearchOptions::only({BELAY_TEST_PLUGIN_DIR});
+  plugin::Registry registry(o);
+  const auto quat = solve_short_jump(BELAY_TEST_MINI_JUMP_IMPROVED, registry, "belay_test_mj_q");
+  const auto mrp = solve_and_replay(BELAY_TEST_MINI_JUMP_MRP, registry, "belay_test_mj_mrp");
+  const double fq = quat["stats"]["objective"].get<double>();
+  const double fm = mrp["stats"]["objective"].get<double>();
+  CHECK(fm == Approx(fq).epsilon(1e-6));
+  CHECK_FALSE(mrp["states"].contains("q[3]"));
+  const auto& rho = mrp["quantities"]["base_quaternion"];
+  const auto& states = quat["states"];
+  REQUIRE(rho.size() == states["q[3]"].size());
+  double worst = 0;
+  for (std::size_t k = 0; k < rho.size(); ++k)
+    for (int i = 0; i < 4; ++i)
+      worst =
+          std::max(worst, std::abs(rho[k][static_cast<std::size_t>(i)].get<double>() -
+                                   states["q[" + std::to_string(3 + i) + "]"][k].get<double>()));
+  CHECK(worst <= 1e-4);
+  for (const char* name : {"q[0]", "q[2]", "q[16]"}) {
+    INFO(name);
+    for (std::size_t k = 0; k < rho.size(); ++k)
+      CHECK(mrp["states"][name][k].get<double>() ==
+            Approx(states[name][k].get<double>()).margin(1e-4));
+  }
+  // normalize_quaternion has nothing to do on a unit quaternion: refused at the option.
+  CHECK_THROWS_WITH(belay::run::load_setup(BELAY_TEST_MINI_JUMP_MRP,
+                                           {"model.options.normalize_quaternion=true"}, registry),
+                    Contains("normalize_quaternion") && Contains("orientation: mrp"));
 }

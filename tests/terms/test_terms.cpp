@@ -409,6 +409,46 @@ TEST_CASE("expression: errors name the variable, the key, the file and line",
   CHECK(bounds_on_cost.key() == "terms[0].options.upper");
 }
 
+TEST_CASE("tracking: a model quantity instead of variables", "[terms][tracking]") {
+  const belay::models::CartPole model;
+  const ocp::VariableSet states = model.states(), controls = model.controls(), parameters;
+  ocp::Stage st;
+  st.model = &model;
+  st.states = &states;
+  st.controls = &controls;
+  st.parameters = &parameters;
+  st.x = sym::symbols("x", 4);
+  st.u = sym::symbols("u", 1);
+  st.dt = sym::Expr::symbol("dt");
+  const auto schema = terms::Tracking::schema();
+  terms::Tracking t(options("quantity: energy\nreference: 2\nweight: 3", schema));
+  const auto out = t.build(st);
+  REQUIRE(out.has_cost);
+  sym::Function f("f", {{"x", st.x}}, {{"c", out.cost}});
+  const Eigen::Vector4d x(0.3, 1.1, -0.4, 0.9);
+  CHECK(f({{x[0], x[1], x[2], x[3]}})[0][0] ==
+        Approx(3 * std::pow(model.energy<double>(x) - 2, 2)));
+  // Its size is the quantity's: a reference list must match it, and the message names it.
+  auto size = config_error([&] {
+    terms::Tracking b(options("quantity: energy\nreference: [1, 2]", schema));
+    (void)b.build(st);
+  });
+  CHECK(size.key() == "terms[0].options.reference");
+  CHECK(size.message().find("energy[0]") != std::string::npos);
+  auto unknown = config_error([&] {
+    terms::Tracking b(options("quantity: enrgy\nreference: 0", schema));
+    (void)b.build(st);
+  });
+  CHECK(unknown.key() == "terms[0].options.quantity");
+  CHECK(unknown.message().find("energy") != std::string::npos);  // the model's list
+  auto both = config_error([&] {
+    terms::Tracking b(options("quantity: energy\nvariables: [q1]\nreference: 0", schema));
+  });
+  CHECK(both.key() == "terms[0].options.quantity");
+  auto neither = config_error([&] { terms::Tracking b(options("reference: 0", schema)); });
+  CHECK(neither.key() == "terms[0].options.variables");
+}
+
 TEST_CASE("expression: model quantities by name", "[terms][expression]") {
   const belay::models::CartPole model;
   const ocp::VariableSet states = model.states(), controls = model.controls(), parameters;

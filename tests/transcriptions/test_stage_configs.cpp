@@ -107,6 +107,13 @@ TEST_CASE("stage structure of the rappelling jump", "[stages][rope_biped]") {
   CHECK(s.u.size == 26);  // 25 controls and dt
   CHECK(s.dynamics_rows.size() == 33);
   CHECK(ss->stage(99).u.size == 0);
+  // The orientation as r[0..2] (orientation: mrp): one state and one dynamics row fewer.
+  check_exact("tests/cli/data/mini_jump_mrp.yaml", {}, true);
+  Loaded m = load("tests/cli/data/mini_jump_mrp.yaml");
+  const nlp::StageStructure* sm = m.disc->nlp().stage_structure();
+  REQUIRE(sm != nullptr);
+  CHECK(sm->stage(1).x.size == 32);
+  CHECK(sm->stage(1).dynamics_rows.size() == 32);
 }
 
 TEST_CASE("stage structure: dt_per_action rows couple stages and are named",

@@ -270,6 +270,36 @@ TEST_CASE("view: the page data of a rope-biped result", "[view]") {
   CHECK(found_force);
 }
 
+TEST_CASE("view: a configuration the states hold only through a quantity", "[view]") {
+  // The floating base with orientation: mrp has no quaternion states; its visual block names the
+  // components of the quantity base_quaternion instead, which the viewer reads from the result's
+  // quantities. The same result rewritten that way gives the same poses.
+  const json result = fixture("mini_jump.json");
+  json mrp = result;
+  json rho = json::array();
+  const std::size_t n = result["time"].size();
+  for (std::size_t k = 0; k < n; ++k) {
+    json row = json::array();
+    for (int i = 3; i < 7; ++i) row.push_back(result["states"]["q[" + std::to_string(i) + "]"][k]);
+    rho.push_back(row);
+  }
+  for (int i = 3; i < 7; ++i) mrp["states"].erase("q[" + std::to_string(i) + "]");
+  mrp["quantities"]["base_quaternion"] = rho;
+  mrp["visual"]["model"]["base_quaternion"] = {"base_quaternion[0]", "base_quaternion[1]",
+                                               "base_quaternion[2]", "base_quaternion[3]"};
+  std::string why;
+  const auto robot = view::find_robot(mrp, data_dir + "/mini_jump.json", "", why);
+  REQUIRE(robot);
+  const auto robot_q = view::find_robot(result, data_dir + "/mini_jump.json", "", why);
+  const json a = view::view_data(mrp, "mini_jump.json", robot, why);
+  const json b = view::view_data(result, "mini_jump.json", robot_q, why);
+  CHECK(a["scene"]["poses"] == b["scene"]["poses"]);
+  // Neither a state nor a quantity: the message names the component.
+  mrp["quantities"].erase("base_quaternion");
+  CHECK_THROWS_WITH(view::view_data(mrp, "mini_jump.json", robot, why),
+                    Contains("base_quaternion[0]"));
+}
+
 TEST_CASE("view: a gap, a moved wall and non-finite nodes", "[view]") {
   json result = fixture("mini_jump.json");
   REQUIRE(result["visual"]["surfaces"].size() >= 2);

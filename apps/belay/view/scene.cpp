@@ -499,6 +499,30 @@ std::vector<double> node_times(const json& result, std::size_t n_nodes, bool& in
   return t;
 }
 
+// A component "NAME[i]" of the result's quantity NAME, one value per node (NaN where it has
+// none); nullopt if there is no such quantity. A model whose states do not hold its configuration
+// (the floating base's orientation: mrp) describes it by its quantities.
+std::optional<std::vector<double>> quantity_series(const json& result, const std::string& name) {
+  const auto open = name.find('[');
+  if (open == std::string::npos || name.back() != ']') return std::nullopt;
+  const json quantities = member(result, "quantities");
+  const std::string base = name.substr(0, open);
+  if (!quantities.is_object() || !quantities.contains(base) || !quantities[base].is_array())
+    return std::nullopt;
+  std::size_t index = 0;
+  try {
+    index = std::stoul(name.substr(open + 1, name.size() - open - 2));
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+  std::vector<double> out;
+  for (const json& row : quantities[base])
+    out.push_back(row.is_array() && index < row.size() && row[index].is_number()
+                      ? row[index].get<double>()
+                      : std::numeric_limits<double>::quiet_NaN());
+  return out;
+}
+
 json scene_of(const json& result, const Robot& robot, std::size_t n_nodes, json& notes) {
   const rbd::Model& m = robot.model;
   const json states = member(result, "states");
@@ -507,6 +531,15 @@ json scene_of(const json& result, const Robot& robot, std::size_t n_nodes, json&
     const bool described = !robot.configuration.empty();
     const std::string name =
         described ? robot.configuration[static_cast<std::size_t>(i)] : fmt::format("q[{}]", i);
+    if (described && !(states.is_object() && states.contains(name))) {
+      if (auto series = quantity_series(result, name)) {
+        q_series.push_back(std::move(*series));
+        if (q_series.back().size() < n_nodes)
+          throw std::invalid_argument(fmt::format("quantity {} has {} values for {} nodes", name,
+                                                  q_series.back().size(), n_nodes));
+        continue;
+      }
+    }
     if (!states.is_object() || !states.contains(name))
       throw std::invalid_argument(
           described ? fmt::format("the states have no {} (configuration coordinate {} of {})", name,

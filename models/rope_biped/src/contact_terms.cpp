@@ -198,7 +198,8 @@ config::Schema PointFixed::schema() {
   s.add(Option::string("point").default_value("anchor").doc("The point (contact, point or frame)"));
   s.add(Option::real_vector("position").doc("Its world position (3)"));
   s.add(Option::real_vector("q").doc(
-      "Or a configuration (nq) whose forward kinematics gives the position, e.g. the initial q"));
+      "Or a configuration (the URDF's nq: base position, quaternion x y z w, joints) whose "
+      "forward kinematics gives the position, e.g. the initial q"));
   s.add(ocp::family_option("anchor"));
   return s;
 }
@@ -217,11 +218,19 @@ ocp::TermOutput PointFixed::build(const ocp::Stage& stage) const {
     target = vec3(options_, "position");
   } else {
     const auto q = options_.get<std::vector<double>>("q");
-    if (static_cast<int>(q.size()) != robot.nq())
+    if (static_cast<int>(q.size()) != robot.rbd().nq())
       options_.fail("q", "has " + std::to_string(q.size()) +
-                             " numbers, the model has nq = " + std::to_string(robot.nq()));
+                             " numbers, the model has nq = " + std::to_string(robot.rbd().nq()));
+    // In the URDF's layout (with the quaternion) whatever the model's states are.
+    Eigen::VectorXd qs;
+    try {
+      qs = robot.state_configuration(
+          Eigen::Map<const Eigen::VectorXd>(q.data(), static_cast<Eigen::Index>(q.size())));
+    } catch (const std::invalid_argument& e) {
+      options_.fail("q", e.what());
+    }
     VectorX x(robot.nx());
-    for (int i = 0; i < robot.nx(); ++i) x[i] = Expr(i < robot.nq() ? q[i] : 0.0);
+    for (int i = 0; i < robot.nx(); ++i) x[i] = Expr(i < robot.nq() ? qs[i] : 0.0);
     const Vector3X p = at_option(options_, "point", [&] { return robot.position(point, x); });
     for (int k = 0; k < 3; ++k) {
       if (!p[k].is_constant()) throw std::logic_error("point_fixed: position did not fold");

@@ -88,6 +88,11 @@ config::Schema FloatingBase::schema() {
           .default_value("quaternion_ode")
           .doc("quaternion_ode: the integrator steps the ODE (the paper's); lie_group: the model "
                "steps each interval on the configuration's Lie group"),
+      Option::enumeration("orientation", {"quaternion", "mrp"})
+          .default_value("quaternion")
+          .doc("quaternion: the base orientation as the states q[3..6] (the paper's); mrp: as "
+               "r[0..2] = 4 x its modified Rodrigues parameters, no unit-norm direction (one "
+               "state fewer; the joints keep their names q[7..])"),
   };
 }
 
@@ -109,6 +114,10 @@ FloatingBase::Settings settings_from(const config::Options& o, FloatingBase::Set
   if (o.has("points")) s.points = points_from(o, "points");
   s.normalize_quaternion = o.get<bool>("normalize_quaternion");
   s.lie_group = o.get<std::string>("integration") == "lie_group";
+  s.mrp = o.get<std::string>("orientation") == "mrp";
+  if (s.mrp && s.normalize_quaternion)
+    o.fail("normalize_quaternion",
+           "has no effect with orientation: mrp (its quaternion is unit at every state)");
   return s;
 }
 }  // namespace
@@ -125,7 +134,7 @@ FloatingBase::FloatingBase(const config::Options& o, const Settings& defaults) t
 }
 
 int FloatingBase::nq() const {
-  return rbd_->nq();
+  return rbd_->nq() - (settings_.mrp ? 1 : 0);
 }
 int FloatingBase::nv() const {
   return rbd_->nv();
@@ -136,9 +145,15 @@ ocp::VariableSet FloatingBase::states() const {
   ocp::VariableSet s;
   const Eigen::VectorXd q0 = rbd::neutral(m);
   const Eigen::VectorXd &lo = m.lower_position_limit(), &hi = m.upper_position_limit();
-  for (int i = 0; i < nq(); ++i)
+  // The free-flyer root is joint 1 (checked by the constructor): q[3..6] is its quaternion.
+  for (int i = 0; i < m.nq(); ++i) {
+    if (settings_.mrp && i >= 3 && i < 7) {
+      if (i == 3) s.add_vector("r", 3, -ocp::inf, ocp::inf, 0.0);  // the identity
+      continue;
+    }
     s.add("q[" + std::to_string(i) + "]", std::isfinite(lo[i]) ? lo[i] : -ocp::inf,
           std::isfinite(hi[i]) ? hi[i] : ocp::inf, q0[i]);
+  }
   // The URDF's velocity limits are left to configs (the paper's are not the URDF's).
   s.add_vector("v", nv());
   return s;
@@ -151,7 +166,48 @@ ocp::VariableSet FloatingBase::controls() const {
   return s;
 }
 
+namespace {
+// The unit quaternion (x y z w) of r = 4 sigma (floating_base.hpp).
+Eigen::Matrix<Expr, 4, 1> quaternion_of_mrp(const Expr& r0, const Expr& r1, const Expr& r2) {
+  const Expr s0 = 0.25 * r0, s1 = 0.25 * r1, s2 = 0.25 * r2;
+  const Expr n = s0 * s0 + s1 * s1 + s2 * s2;
+  const Expr inv = 1.0 / (1.0 + n);
+  Eigen::Matrix<Expr, 4, 1> rho;
+  rho << 2.0 * s0 * inv, 2.0 * s1 * inv, 2.0 * s2 * inv, (1.0 - n) * inv;
+  return rho;
+}
+}  // namespace
+
+Eigen::VectorXd FloatingBase::state_configuration(const Eigen::VectorXd& q) const {
+  if (q.size() != rbd_->nq())
+    throw std::invalid_argument("a configuration of " + settings_.name + " has " +
+                                std::to_string(rbd_->nq()) +
+                                " numbers (base position, quaternion " + "x y z w, joints), got " +
+                                std::to_string(q.size()));
+  if (!settings_.mrp) return q;
+  const Eigen::Vector4d rho = q.segment<4>(3);
+  if (std::abs(rho.norm() - 1) > 1e-6)
+    throw std::invalid_argument("the quaternion q[3..6] of a configuration has norm " +
+                                std::to_string(rho.norm()) + ", not 1");
+  if (rho[3] <= -1 + 1e-12)
+    throw std::invalid_argument(
+        "the quaternion q[3..6] of a configuration is a full turn (w = -1), which orientation: "
+        "mrp cannot represent; use -q[3..6], the same orientation");
+  Eigen::VectorXd out(nq());
+  out.head(3) = q.head(3);
+  out.segment(3, 3) = 4.0 * rho.head(3) / (1 + rho[3]);  // r = 4 sigma, sigma = xyz / (1 + w)
+  out.tail(nq() - 6) = q.tail(rbd_->nq() - 7);
+  return out;
+}
+
 VectorX FloatingBase::kinematic_q(const VectorX& x) const {
+  if (settings_.mrp) {
+    VectorX q(rbd_->nq());
+    q.head(3) = x.head(3);
+    q.segment(3, 4) = quaternion_of_mrp(x[3], x[4], x[5]);
+    q.tail(rbd_->nq() - 7) = x.segment(6, nq() - 6);
+    return q;
+  }
   VectorX q = x.head(nq());
   if (settings_.normalize_quaternion) {
     const Expr n = sym::sqrt(q[3] * q[3] + q[4] * q[4] + q[5] * q[5] + q[6] * q[6]);
@@ -164,23 +220,39 @@ VectorX FloatingBase::dynamics(const VectorX& x, const VectorX& u) const {
   const rbd::Model& m = *rbd_;
   const int nq_ = nq(), nv_ = nv();
   VectorX dx(nq_ + nv_);
-  // Base: p' = R(rho) v_lin, rho' = rho (x) (omega/2, 0), with R from the raw rho
-  // (docs/rope_biped.md §2).
-  const Eigen::Matrix<Expr, 3, 3> R = rbd::quat_to_matrix<Expr>(x[3], x[4], x[5], x[6]);
   const Vector3X vl(x[nq_], x[nq_ + 1], x[nq_ + 2]);
-  dx.head(3) = R * vl;
-  Eigen::Matrix<Expr, 4, 1> rho, half_w;
-  rho << x[3], x[4], x[5], x[6];
-  half_w << 0.5 * x[nq_ + 3], 0.5 * x[nq_ + 4], 0.5 * x[nq_ + 5], Expr(0.0);
-  dx.segment(3, 4) = rbd::detail::quat_mul<Expr>(rho, half_w);
+  const Vector3X omega(x[nq_ + 3], x[nq_ + 4], x[nq_ + 5]);
+  // The joints' q follow the base's 7 (or, with orientation: mrp, 6) numbers.
+  const int shift = settings_.mrp ? 1 : 0;
+  if (settings_.mrp) {
+    // p' = R(rho(r)) v_lin, r' = [(1 - |s|^2) I + 2 [s]x + 2 s s'] omega with s = r / 4.
+    const Eigen::Matrix<Expr, 4, 1> rho = quaternion_of_mrp(x[3], x[4], x[5]);
+    const Eigen::Matrix<Expr, 3, 3> R = rbd::quat_to_matrix<Expr>(rho[0], rho[1], rho[2], rho[3]);
+    dx.head(3) = R * vl;
+    const Vector3X s(0.25 * x[3], 0.25 * x[4], 0.25 * x[5]);
+    const Expr n = s.dot(s), sw = s.dot(omega);
+    const Vector3X sxw(s[1] * omega[2] - s[2] * omega[1], s[2] * omega[0] - s[0] * omega[2],
+                       s[0] * omega[1] - s[1] * omega[0]);
+    for (int i = 0; i < 3; ++i) dx[3 + i] = (1.0 - n) * omega[i] + 2.0 * sxw[i] + 2.0 * sw * s[i];
+  } else {
+    // Base: p' = R(rho) v_lin, rho' = rho (x) (omega/2, 0), with R from the raw rho
+    // (docs/rope_biped.md §2).
+    const Eigen::Matrix<Expr, 3, 3> R = rbd::quat_to_matrix<Expr>(x[3], x[4], x[5], x[6]);
+    dx.head(3) = R * vl;
+    Eigen::Matrix<Expr, 4, 1> rho, half_w;
+    rho << x[3], x[4], x[5], x[6];
+    half_w << 0.5 * omega[0], 0.5 * omega[1], 0.5 * omega[2], Expr(0.0);
+    dx.segment(3, 4) = rbd::detail::quat_mul<Expr>(rho, half_w);
+  }
   for (std::size_t j = 2; j < m.njoints(); ++j) {
     const rbd::Joint& jt = m.joint(static_cast<rbd::JointIndex>(j));
+    const int iq = jt.idx_q - shift;
     if (jt.nq == jt.nv) {
-      for (int k = 0; k < jt.nq; ++k) dx[jt.idx_q + k] = x[nq_ + jt.idx_v + k];
+      for (int k = 0; k < jt.nq; ++k) dx[iq + k] = x[nq_ + jt.idx_v + k];
     } else {  // continuous joint stored as (cos, sin): (c, s)' = (-s, c) w
-      const Expr c = x[jt.idx_q], s = x[jt.idx_q + 1], w = x[nq_ + jt.idx_v];
-      dx[jt.idx_q] = -s * w;
-      dx[jt.idx_q + 1] = c * w;
+      const Expr c = x[iq], s = x[iq + 1], w = x[nq_ + jt.idx_v];
+      dx[iq] = -s * w;
+      dx[iq + 1] = c * w;
     }
   }
   dx.tail(nv_) = u.head(nv_);
@@ -191,10 +263,20 @@ std::optional<VectorX> FloatingBase::discrete_step(const VectorX& x, const Vecto
                                                    const Expr& h) const {
   if (!settings_.lie_group) return std::nullopt;
   const int nq_ = nq(), nv_ = nv();
-  const VectorX q = x.head(nq_), v = x.segment(nq_, nv_), a = u.head(nv_);
+  const VectorX v = x.segment(nq_, nv_), a = u.head(nv_);
   const VectorX dq = h * (v + (0.5 * h) * a);
   VectorX next(nq_ + nv_);
-  next.head(nq_) = rbd::integrate<Expr>(*rbd_, q, dq);
+  if (settings_.mrp) {
+    // On the group from rho(r), back to the chart: r = 4 xyz / (1 + w) (w > -1: less than a
+    // half turn per interval from an orientation the chart holds).
+    const VectorX q = rbd::integrate<Expr>(*rbd_, kinematic_q(x), dq);
+    next.head(3) = q.head(3);
+    const Expr inv = 4.0 / (1.0 + q[6]);
+    for (int i = 0; i < 3; ++i) next[3 + i] = q[3 + i] * inv;
+    next.segment(6, nq_ - 6) = q.tail(rbd_->nq() - 7);
+  } else {
+    next.head(nq_) = rbd::integrate<Expr>(*rbd_, x.head(nq_), dq);
+  }
   next.tail(nv_) = v + h * a;
   return next;
 }
@@ -300,7 +382,7 @@ std::string FloatingBase::v_name(int index) const {
 }
 
 std::vector<std::string> FloatingBase::quantities() const {
-  std::vector<std::string> r{"tau", "com"};
+  std::vector<std::string> r{"tau", "com", "base_quaternion"};
   for (const auto& p : settings_.points) {
     r.push_back(p.name + "_position");
     r.push_back(p.name + "_velocity");
@@ -317,6 +399,7 @@ VectorX FloatingBase::quantity(std::string_view name, const VectorX& x, const Ve
     rbd::Data<Expr> d(*rbd_);
     return rbd::center_of_mass(*rbd_, d, kinematic_q(x));
   }
+  if (name == "base_quaternion") return kinematic_q(x).segment(3, 4);
   for (const auto& p : settings_.points) {
     if (name == p.name + "_position") return position(p.name, x);
     if (name == p.name + "_velocity") return velocity(p.name, x);
@@ -349,13 +432,15 @@ std::optional<ocp::ModelVisual> FloatingBase::visual() const {
       v.rope = ocp::ModelVisual::Rope{"master_point", "rope"};
   }
   // The free-flyer root is joint 1 (checked by the constructor): q = [p, quaternion, joints].
+  // With orientation: mrp the quaternion is no state; the viewer reads the result's quantity.
   const int offset = rbd_->joint(1).idx_q;
-  for (int i = 0; i < nq(); ++i) {
+  for (int i = 0; i < rbd_->nq(); ++i) {
     const std::string name = "q[" + std::to_string(i) + "]";
     if (i < offset + 3)
       v.base_position.push_back(name);
     else if (i < offset + 7)
-      v.base_quaternion.push_back(name);
+      v.base_quaternion.push_back(
+          settings_.mrp ? "base_quaternion[" + std::to_string(i - offset - 3) + "]" : name);
     else
       v.joint_positions.push_back(name);
   }

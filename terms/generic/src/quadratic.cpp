@@ -2,6 +2,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "belay/ocp/model.hpp"
 #include "common.hpp"
 
 namespace belay::terms {
@@ -11,9 +12,12 @@ config::Schema Quadratic::schema(Kind kind) {
   const bool tracking = kind == Kind::tracking;
   config::Schema s;
   s.add(ocp::placement_option(tracking ? "all" : "intervals"));
-  s.add(Option::string_vector("variables")
-            .required()
-            .doc("Names of states, controls, parameters or dt (or vector bases)"));
+  s.add(
+      Option::string_vector("variables")
+          .doc("Names of states, controls, parameters or dt (or vector bases); or give quantity"));
+  s.add(
+      Option::string("quantity")
+          .doc("A model quantity instead of variables (all its components, e.g. base_quaternion)"));
   if (tracking)
     s.add(Option::any("reference")
               .required()
@@ -32,8 +36,17 @@ config::Schema Quadratic::schema(Kind kind) {
 
 Quadratic::Quadratic(Kind kind, const config::Options& options)
     : TermBase(kind == Kind::tracking ? "tracking" : "regularization", options) {
-  names_ = options.get<std::vector<std::string>>("variables");
-  if (names_.empty()) options.fail("variables", "needs at least one variable");
+  if (options.has("quantity")) {
+    if (options.has("variables"))
+      options.fail("quantity",
+                   "give one of variables, quantity (an overlay removes the other "
+                   "with variables: null)");
+    quantity_ = options.get<std::string>("quantity");
+  } else {
+    if (!options.has("variables")) options.fail("variables", "give variables or quantity");
+    names_ = options.get<std::vector<std::string>>("variables");
+    if (names_.empty()) options.fail("variables", "needs at least one variable");
+  }
   weight_ = ocp::numbers_from(options, "weight").value_or(ocp::Numbers{{1.0}, true});
   if (weight_.values.empty()) options.fail("weight", "needs at least one number");
   for (double w : weight_.values)
@@ -98,15 +111,53 @@ void Quadratic::stage_params(int node, std::span<double> values) const {
   std::copy(row.begin(), row.end(), values.begin());
 }
 
-ocp::TermOutput Quadratic::build(const ocp::Stage& stage) const {
+// The tracked components: the variables' stage values or the quantity's, with their names; false
+// if they are not available at this stage (a control, or a quantity of the controls, on the final
+// node).
+bool Quadratic::components(const ocp::Stage& stage, std::vector<sym::Expr>& values,
+                           std::vector<std::string>& names) const {
+  if (!quantity_.empty()) {
+    const std::vector<std::string> known =
+        stage.model ? stage.model->quantities() : std::vector<std::string>{};
+    if (std::find(known.begin(), known.end(), quantity_) == known.end()) {
+      std::string list;
+      for (const auto& q : known) list += (list.empty() ? "" : ", ") + q;
+      options_.fail("quantity", "unknown quantity '" + quantity_ + "'; the model has " +
+                                    (list.empty() ? std::string("none") : list));
+    }
+    sym::VectorX v;
+    try {
+      v = stage.model->quantity(quantity_, stage.x, stage.u);
+    } catch (const std::invalid_argument& e) {
+      if (!stage.has_controls()) return false;  // it needs the controls: not at the final node
+      options_.fail("quantity", e.what());
+    }
+    for (Eigen::Index i = 0; i < v.size(); ++i) {
+      values.push_back(v[i]);
+      names.push_back(quantity_ + "[" + std::to_string(i) + "]");
+    }
+    return true;
+  }
   const auto vars = ocp::resolve_variables(names_, stage, options_, "variables");
-  ocp::TermOutput out;
-  if (needs_controls_ && !stage.has_controls()) return out;
   for (const auto& v : vars)
-    if (!ocp::available(stage, v)) return out;  // a control on the final node: not applied there
-  const std::size_t n = vars.size();
+    if (!ocp::available(stage, v)) return false;  // a control on the final node: not applied there
+  for (const auto& v : vars) {
+    values.push_back(ocp::stage_value(stage, v));
+    names.push_back(v.name);
+  }
+  return true;
+}
+
+ocp::TermOutput Quadratic::build(const ocp::Stage& stage) const {
+  ocp::TermOutput out;
+  std::vector<sym::Expr> values;
+  std::vector<std::string> names;
+  const bool available = components(stage, values, names);
+  if (needs_controls_ && !stage.has_controls()) return out;
+  if (!available) return out;
+  const std::size_t n = values.size();
   std::string what = std::to_string(n) + (n == 1 ? " component" : " components") + ": ";
-  for (std::size_t i = 0; i < n; ++i) what += (i ? ", " : "") + vars[i].name;
+  for (std::size_t i = 0; i < n; ++i) what += (i ? ", " : "") + names[i];
   const std::vector<double> w = weight_.sized(n, options_, "weight", what);
   std::vector<sym::Expr> ref(n);
   if (per_node_) {
@@ -122,8 +173,7 @@ ocp::TermOutput Quadratic::build(const ocp::Stage& stage) const {
     for (std::size_t i = 0; i < n; ++i) ref[i] = r[i];
   }
   sym::Expr cost = 0.0;
-  for (std::size_t i = 0; i < n; ++i)
-    cost = cost + w[i] * sq(ocp::stage_value(stage, vars[i]) - ref[i]);
+  for (std::size_t i = 0; i < n; ++i) cost = cost + w[i] * sq(values[i] - ref[i]);
   if (scale_by_dt_) cost = cost * stage.dt;
   if (running_) {
     out.has_running_cost = true;

@@ -46,7 +46,7 @@ struct ModelVisual {
   };
   std::optional<Rope> rope;
   std::vector<std::string> base_position;    // 3 state names
-  std::vector<std::string> base_quaternion;  // 4 state names, x y z w
+  std::vector<std::string> base_quaternion;  // 4 state names, x y z w (or "Q[i]": quantity Q)
   std::vector<std::string> joint_positions;  // one state name per joint coordinate
   friend bool operator==(const ModelVisual&, const ModelVisual&) = default;
 };

@@ -28,9 +28,21 @@
 // direction), so the quaternion stays on the unit sphere; the default, quaternion_ode, leaves the
 // stepping to the integrator on the ODE above (the paper's RK4).
 //
+// Option orientation: mrp replaces the quaternion state q[3..6] by three numbers r[0..2], a chart
+// of SO(3) without the unit-norm direction that the 4 raw numbers carry (issue 19's "quaternion in
+// its tangent space"): r = 4 sigma with sigma the modified Rodrigues parameters of the base
+// orientation, r = 4 tan(phi/4) e for a rotation by phi about the unit axis e, so that r equals
+// the rotation vector phi e up to O(phi^3). The chart is rational (no division by |r|, smooth at
+// r = 0), covers every orientation but the full turn, and gives
+//   rho = (2 sigma, 1 - |sigma|^2) / (1 + |sigma|^2),
+//   r'  = [(1 - |sigma|^2) I + 2 [sigma]x + 2 sigma sigma'] omega    (omega: local, as v[3..5]).
+// The states are then q[0..2], r[0..2], q[7..nq-1], v: one fewer, the joints keep their names.
+// Kinematics and dynamics use rho(r), a unit quaternion at every r.
+//
 // Quantities (ocp::Model::quantity, for terms, expressions and results): "tau" (nv; needs
-// controls), "com" (3), and for each named point P (contacts and extra points): "P_position" and
-// "P_velocity" (3, world axes, at the frame's origin).
+// controls), "com" (3), "base_quaternion" (4, x y z w: the state's q[3..6], or rho(r)), and for
+// each named point P (contacts and extra points): "P_position" and "P_velocity" (3, world axes, at
+// the frame's origin).
 #pragma once
 
 #include <map>
@@ -62,12 +74,14 @@ class FloatingBase : public ocp::Model {
     std::vector<NamedPoint> points;    // extra points with _position/_velocity quantities
     bool normalize_quaternion = false;
     bool lie_group = false;  // integration: lie_group
+    bool mrp = false;        // orientation: mrp
   };
   // Throws rbd::ModelError for a bad URDF, std::invalid_argument for an unknown frame, a duplicate
   // name or a URDF without a free-flyer root.
   explicit FloatingBase(Settings settings);
 
-  // The options of the "floating_base" plugin (urdf, contacts, points, normalize_quaternion).
+  // The options of the "floating_base" plugin (urdf, contacts, points, normalize_quaternion,
+  // integration, orientation).
   static config::Schema schema();
   // From validated options; errors located at the option. `defaults` supplies what the options
   // leave out (the rope_biped plugin's bundled URDF and contacts).
@@ -93,9 +107,17 @@ class FloatingBase : public ocp::Model {
   // ---- what terms use ----
   const rbd::Model& rbd() const { return *rbd_; }
   const Settings& settings() const { return settings_; }
+  // The configuration's share of the state: the URDF's nq, or nq - 1 with orientation: mrp.
   int nq() const;
   int nv() const;
   int nx() const { return nq() + nv(); }
+  // The state's configuration part (nq()) of a configuration in the URDF's layout (rbd().nq():
+  // base position, unit quaternion x y z w, joints); throws std::invalid_argument on a wrong size
+  // or, with orientation: mrp, a quaternion that is not unit to 1e-6 or a full turn (w = -1).
+  Eigen::VectorXd state_configuration(const Eigen::VectorXd& q) const;
+  // The configuration in the URDF's layout at a state (rho(r) with orientation: mrp; rho/|rho|
+  // with normalize_quaternion), as kinematics and dynamics see it.
+  sym::VectorX kinematic_q(const sym::VectorX& x) const;
   int nu() const { return nv() + 3 * static_cast<int>(settings_.contacts.size()); }
   // The inverse-dynamics residual tau(q, v, a, F) at a stage (x, u).
   sym::VectorX tau(const sym::VectorX& x, const sym::VectorX& u) const;
@@ -119,7 +141,6 @@ class FloatingBase : public ocp::Model {
 
  private:
   std::string frame_of(std::string_view point) const;
-  sym::VectorX kinematic_q(const sym::VectorX& x) const;
 
   Settings settings_;
   std::shared_ptr<const rbd::Model> rbd_;

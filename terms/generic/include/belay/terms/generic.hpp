@@ -77,8 +77,9 @@ class FinalState : public StateValue {
   static config::Schema schema() { return StateValue::schema(Which::final); }
 };
 
-// tracking: sum_i weight_i (v_i - reference_i)^2 over the named components; the reference a
-// number, a list (one per component) or a list of rows, one per node 0..N (stage parameters).
+// tracking: sum_i weight_i (v_i - reference_i)^2 over the named components (variables, or the
+// components of one model quantity); the reference a number, a list (one per component) or a
+// list of rows, one per node 0..N (stage parameters).
 // regularization: the same with reference 0 (default at: intervals).
 // scale_by_dt multiplies by the interval's dt; running makes it a running cost integrated by the
 // transcription. Both need controls.
@@ -92,7 +93,10 @@ class Quadratic : public ocp::TermBase {
   ocp::TermOutput build(const ocp::Stage& stage) const override;
 
  private:
+  bool components(const ocp::Stage& stage, std::vector<sym::Expr>& values,
+                  std::vector<std::string>& names) const;
   std::vector<std::string> names_;
+  std::string quantity_;  // instead of names_
   ocp::Numbers weight_;
   std::optional<ocp::Numbers> reference_;  // constant reference
   bool per_node_ = false;
