@@ -7,6 +7,8 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdlib>
+#include <regex>
+#include <sstream>
 #include <utility>
 
 #include "belay/ipopt/solver.hpp"
@@ -608,4 +610,53 @@ TEST_CASE("riccati solver: the short rappelling jump as Ipopt solves it", "[ricc
   const int bordered = std::stoi(log.substr(at + key.size()));
   CHECK(bordered >= 4);
   CHECK(bordered <= 32);
+}
+
+TEST_CASE("riccati solver: print_step_limit names the bounds that cut each step",
+          "[riccati][log]") {
+  // The cart-pole (B1: a force box, a track box on x), the brachistochrone (B3: a bounded free
+  // T) and the short rappelling jump (inequality rows): one "step limit" line per line search
+  // (each iteration outside a restoration phase) before its log line, whose first bound's fraction
+  // is alpha_max, named by variable and stage, as a parameter, or by row, family and stage. The
+  // option only prints: the iterates are those without it, bit for bit.
+  std::string all;
+  for (const char* file :
+       {"benchmarks/problems/cart_pole_n25.yaml", "benchmarks/problems/brachistochrone.yaml",
+        "tests/cli/data/mini_jump_improved.yaml"}) {
+    INFO(file);
+    Loaded l = load(file);
+    const nlp::Result plain = solve_riccati(l.nlp(), {{"print_level", 0L}});
+    riccati::InteriorPoint s({{"tol", 1e-8}, {"print_level", 5L}, {"print_step_limit", "yes"}});
+    std::string log;
+    s.set_log_sink([&](std::string_view text) { log += text; });
+    const nlp::Result r = s.solve(l.nlp());
+    CHECK(r.stats.iterations == plain.stats.iterations);
+    CHECK(r.solution.x == plain.solution.x);
+    int lines = 0, named = 0;
+    const std::regex line(R"(step limit: alpha_max ([0-9.e+-]+)(: ([0-9.e+-]+) (.*))?)");
+    const std::regex what(
+        R"(^((x|u)\[\d+\] of stage \d+|p\[\d+\]|row \d+ \(\w+, stage \d+\)) at )");
+    std::istringstream is(log);
+    const std::regex regular(R"(^ *([0-9]+)  .*)");  // an iteration's line (not restoration's)
+    int iterations = 0;
+    for (std::string text; std::getline(is, text);) {
+      std::smatch m;
+      if (std::regex_match(text, m, regular) && std::stoi(m[1]) > 0) ++iterations;
+      if (!std::regex_match(text, m, line)) continue;
+      ++lines;
+      if (!m[2].matched) continue;
+      ++named;
+      // The nearest bound's fraction is alpha_max unless it is beyond a full step.
+      CHECK(std::min(1.0, std::stod(m[3])) == Approx(std::stod(m[1])).epsilon(1e-2));
+      const std::string rest = m[4];
+      CHECK(std::regex_search(rest, what));
+    }
+    CHECK(lines == iterations);
+    CHECK(iterations >= r.stats.iterations - 5);  // a restoration phase's own are not counted
+    CHECK(named > 0);
+    all += log;
+  }
+  CHECK(all.find(" of stage ") != std::string::npos);
+  CHECK(all.find(" p[0] at ") != std::string::npos);
+  CHECK(all.find(" (rope_pull_only, stage ") != std::string::npos);
 }

@@ -1097,6 +1097,7 @@ bool Method::line_search() {
   }
   const double alpha_max = fraction_to_boundary(dx_, ds_, tau_);
   const double alpha_du = dual_fraction_to_boundary(dzl_, dzu_, dvl_, dvu_, tau_);
+  if (o_.print_step_limit) print_step_limit(alpha_max);
   // The trial point, in the method's buffers (line_search() hands over to backtrack() only after
   // its own trials).
   VectorXd &xt = trial_x_, &st = trial_s_, &gt = trial_g_, &ct = trial_c_;
@@ -1331,6 +1332,85 @@ void Method::print_iteration(char mode) {
                 iter_, mode, f_, e.viol_u, e.dual, std::log10(mu_), d, rg, alpha_du_, alpha_pr_,
                 iter_ > 0 ? alpha_char_ : ' ', iter_ > 0 ? ls_trials_ : 0);
   say(buf);
+}
+
+namespace {
+std::string fmt_double(double v, int digits = 3) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+  return buf;
+}
+
+// "x[i] of stage k", "u[i] of stage k" or "p[i]" (a global parameter) for NLP variable j.
+std::string describe_variable(nlp::StageStructure& s, int j) {
+  for (int k = 0; k < s.n_stages(); ++k) {
+    const nlp::StageInfo& st = s.stage(k);
+    if (st.x.contains(j))
+      return "x[" + std::to_string(j - st.x.offset) + "] of stage " + std::to_string(k);
+    if (st.u.contains(j))
+      return "u[" + std::to_string(j - st.u.offset) + "] of stage " + std::to_string(k);
+  }
+  const nlp::Range p = s.parameters();
+  return "p[" + std::to_string(j - p.offset) + "]";
+}
+
+// "row r (family, stage k)" for NLP row r (an inequality: a stage row, never a dynamics row).
+std::string describe_row(nlp::StageStructure& s, const std::vector<nlp::Block>& blocks, int r) {
+  std::string out = "row " + std::to_string(r) + " (";
+  for (const nlp::Block& b : blocks)
+    if (r >= b.offset && r < b.offset + b.size) {
+      out += b.name + ", ";
+      break;
+    }
+  for (int k = 0; k < s.n_stages(); ++k) {
+    const auto& rows = s.stage(k).rows;
+    if (std::binary_search(rows.begin(), rows.end(), r))
+      return out + "stage " + std::to_string(k) + ")";
+  }
+  return out + "no stage)";
+}
+}  // namespace
+
+// The three bounds that cut the step most (print_step_limit): each one's fraction to the boundary,
+// what it bounds (x[i] or u[i] of a stage, or a row with its family and stage), its value, the
+// bound and the step. Values are the solver's (bounds relaxed, rows scaled).
+void Method::print_step_limit(double alpha_max) const {
+  if (o_.print_level < 5) return;
+  struct Limit {
+    double alpha;
+    bool row;
+    int index;
+    double value, bound, step;
+  };
+  std::vector<Limit> limits;
+  auto add = [&](bool row, int j, double value, double bound, double step, bool lower) {
+    if (lower ? step < 0 : step > 0)
+      limits.push_back({tau_ * (bound - value) / step, row, j, value, bound, step});
+  };
+  for (int j = 0; j < n_; ++j) {
+    if (has_l_[z(j)]) add(false, j, x_[j], xl_[j], dx_[j], true);
+    if (has_u_[z(j)]) add(false, j, x_[j], xu_[j], dx_[j], false);
+  }
+  for (int j = 0; j < ms_; ++j) {
+    if (has_sl_[z(j)]) add(true, j, s_slk_[j], sl_[j], ds_[j], true);
+    if (has_su_[z(j)]) add(true, j, s_slk_[j], su_[j], ds_[j], false);
+  }
+  const std::size_t shown = std::min<std::size_t>(3, limits.size());
+  std::partial_sort(limits.begin(), limits.begin() + static_cast<std::ptrdiff_t>(shown),
+                    limits.end(), [](const Limit& a, const Limit& b) { return a.alpha < b.alpha; });
+  const std::vector<nlp::Block> blocks = p_.constraint_blocks();
+  std::string line = "step limit: alpha_max " + fmt_double(alpha_max);
+  if (shown == 0) line += " (no bound in the step's way)";
+  for (std::size_t i = 0; i < shown; ++i) {
+    const Limit& l = limits[i];
+    line += i ? "; " : ": ";
+    line +=
+        fmt_double(l.alpha) + " " +
+        (l.row ? describe_row(s_, blocks, slack_row_[z(l.index)]) : describe_variable(s_, l.index));
+    line += " at " + fmt_double(l.value, 7) + (l.step < 0 ? ", lower " : ", upper ") +
+            fmt_double(l.bound, 7) + ", step " + fmt_double(l.step);
+  }
+  say(line + "\n");
 }
 
 bool Method::time_up() const {

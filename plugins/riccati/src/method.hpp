@@ -151,6 +151,7 @@ class Method {
   // ---- output ----
   void print_header();
   void print_iteration(char mode);
+  void print_step_limit(double alpha_max) const;
   void say(const std::string& text) const;
   double current_rank_tol() const;
   nlp::Result finish(const std::string& status, bool success, bool acceptable);

@@ -212,6 +212,12 @@ const nlp::OptionTable& option_table() {
                              "left a relative residual above 1e-8"),
           OptionInfo::real("augmented_delta", 1e-10, 1e-14, 1,
                            "The penalty's delta for equality_rows: augmented (scaled rows)"),
+          // belay's own: which bound cuts the step is what a slow phase of short steps needs
+          // explained (docs/rappelling.md measured with it), and Ipopt's log does not say.
+          OptionInfo::choice("print_step_limit", {"no", "yes"},
+                             "Before each iteration's line, the bounds that limit its step "
+                             "(fraction to the boundary) most: variable or row, stage, value, "
+                             "bound and step"),
           OptionInfo::integer(
               "print_level", 5, 0, 12,
               "0: silent; 5: one log line per iteration; 8: also every factorization; 9: also "
@@ -330,6 +336,7 @@ Settings read_settings(const nlp::OptionMap& o) {
                                           : Settings::Rows::automatic;
   s.augmented_delta = real(o, "augmented_delta");
   s.print_level = integer(o, "print_level");
+  s.print_step_limit = text(o, "print_step_limit") == "yes";
   return s;
 }
 

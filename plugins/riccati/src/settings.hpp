@@ -53,6 +53,7 @@ struct Settings {
   enum class Rows { hard, augmented, automatic } equality_rows;
   double augmented_delta;
   int print_level;
+  bool print_step_limit;
 };
 
 Settings read_settings(const nlp::OptionMap& options);
