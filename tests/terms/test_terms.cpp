@@ -409,17 +409,28 @@ TEST_CASE("expression: errors name the variable, the key, the file and line",
   CHECK(bounds_on_cost.key() == "terms[0].options.upper");
 }
 
-TEST_CASE("tracking: a model quantity instead of variables", "[terms][tracking]") {
+namespace {
+// A stage of the cart-pole, a model with a quantity ("energy").
+struct CartPoleStage {
   const belay::models::CartPole model;
   const ocp::VariableSet states = model.states(), controls = model.controls(), parameters;
   ocp::Stage st;
-  st.model = &model;
-  st.states = &states;
-  st.controls = &controls;
-  st.parameters = &parameters;
-  st.x = sym::symbols("x", 4);
-  st.u = sym::symbols("u", 1);
-  st.dt = sym::Expr::symbol("dt");
+  CartPoleStage() {
+    st.model = &model;
+    st.states = &states;
+    st.controls = &controls;
+    st.parameters = &parameters;
+    st.x = sym::symbols("x", 4);
+    st.u = sym::symbols("u", 1);
+    st.dt = sym::Expr::symbol("dt");
+  }
+};
+}  // namespace
+
+TEST_CASE("tracking: a model quantity instead of variables", "[terms][tracking]") {
+  CartPoleStage cp;
+  const auto& model = cp.model;
+  const ocp::Stage& st = cp.st;
   const auto schema = terms::Tracking::schema();
   terms::Tracking t(options("quantity: energy\nreference: 2\nweight: 3", schema));
   const auto out = t.build(st);
@@ -450,16 +461,9 @@ TEST_CASE("tracking: a model quantity instead of variables", "[terms][tracking]"
 }
 
 TEST_CASE("expression: model quantities by name", "[terms][expression]") {
-  const belay::models::CartPole model;
-  const ocp::VariableSet states = model.states(), controls = model.controls(), parameters;
-  ocp::Stage st;
-  st.model = &model;
-  st.states = &states;
-  st.controls = &controls;
-  st.parameters = &parameters;
-  st.x = sym::symbols("x", 4);
-  st.u = sym::symbols("u", 1);
-  st.dt = sym::Expr::symbol("dt");
+  CartPoleStage cp;
+  const auto& model = cp.model;
+  const ocp::Stage& st = cp.st;
   terms::Expression e(options("cost: energy + q1", terms::Expression::schema()));
   const auto out = e.build(st);
   REQUIRE(out.has_cost);
