@@ -7,7 +7,6 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdlib>
-#include <regex>
 #include <sstream>
 #include <utility>
 
@@ -632,24 +631,35 @@ TEST_CASE("riccati solver: print_step_limit names the bounds that cut each step"
     const nlp::Result r = s.solve(l.nlp());
     CHECK(r.stats.iterations == plain.stats.iterations);
     CHECK(r.solution.x == plain.solution.x);
-    int lines = 0, named = 0;
-    const std::regex line(R"(step limit: alpha_max ([0-9.e+-]+)(: ([0-9.e+-]+) (.*))?)");
-    const std::regex what(
-        R"(^((x|u)\[\d+\] of stage \d+|p\[\d+\]|row \d+ \(\w+, stage \d+\)) at )");
+    int lines = 0, named = 0, iterations = 0;
     std::istringstream is(log);
-    const std::regex regular(R"(^ *([0-9]+)  .*)");  // an iteration's line (not restoration's)
-    int iterations = 0;
+    const std::string prefix = "step limit: alpha_max ";
     for (std::string text; std::getline(is, text);) {
-      std::smatch m;
-      if (std::regex_match(text, m, regular) && std::stoi(m[1]) > 0) ++iterations;
-      if (!std::regex_match(text, m, line)) continue;
+      // An iteration's line (a restoration phase's carry a letter after the number).
+      const std::size_t digits = text.find_first_not_of(' ');
+      const std::size_t after = text.find_first_not_of("0123456789", digits);
+      if (digits != std::string::npos && after != digits && after != std::string::npos &&
+          text.compare(after, 2, "  ") == 0 && std::stoi(text.substr(digits)) > 0)
+        ++iterations;
+      if (text.rfind(prefix, 0) != 0) continue;
       ++lines;
-      if (!m[2].matched) continue;
+      std::size_t used = 0;
+      const double alpha_max = std::stod(text.substr(prefix.size()), &used);
+      std::string rest = text.substr(prefix.size() + used);
+      if (rest.rfind(": ", 0) != 0) continue;
       ++named;
+      const double first = std::stod(rest.substr(2), &used);
       // The nearest bound's fraction is alpha_max unless it is beyond a full step.
-      CHECK(std::min(1.0, std::stod(m[3])) == Approx(std::stod(m[1])).epsilon(1e-2));
-      const std::string rest = m[4];
-      CHECK(std::regex_search(rest, what));
+      CHECK(std::min(1.0, first) == Approx(alpha_max).epsilon(1e-2));
+      rest = rest.substr(2 + used + 1);
+      INFO(rest);
+      const bool variable = rest.rfind("x[", 0) == 0 || rest.rfind("u[", 0) == 0;
+      const bool parameter = rest.rfind("p[", 0) == 0;
+      const bool row = rest.rfind("row ", 0) == 0;
+      CHECK((variable || parameter || row));
+      if (variable) CHECK(rest.find("] of stage ") != std::string::npos);
+      if (row) CHECK(rest.find(", stage ") != std::string::npos);
+      CHECK(rest.find(" at ") != std::string::npos);
     }
     CHECK(lines == iterations);
     CHECK(iterations >= r.stats.iterations - 5);  // a restoration phase's own are not counted
