@@ -180,10 +180,9 @@ Eigen::Matrix<Expr, 4, 1> quaternion_of_mrp(const Expr& r0, const Expr& r1, cons
 
 Eigen::VectorXd FloatingBase::state_configuration(const Eigen::VectorXd& q) const {
   if (q.size() != rbd_->nq())
-    throw std::invalid_argument("a configuration of " + settings_.name + " has " +
-                                std::to_string(rbd_->nq()) +
-                                " numbers (base position, quaternion " + "x y z w, joints), got " +
-                                std::to_string(q.size()));
+    throw std::invalid_argument(
+        "a configuration of " + settings_.name + " has " + std::to_string(rbd_->nq()) +
+        " numbers (base position, quaternion x y z w, joints), got " + std::to_string(q.size()));
   if (!settings_.mrp) return q;
   const Eigen::Vector4d rho = q.segment<4>(3);
   if (std::abs(rho.norm() - 1) > 1e-6)
