@@ -606,6 +606,12 @@ TEST_CASE("contact terms: bad options are config errors at the option",
   CHECK(e.key() == "terms[0].options.joints");
   e = error_of([] { models::PointFixed t(options("{}", models::PointFixed::schema())); });
   CHECK_THAT(e.message(), Contains("exactly one of position, q"));
+  e = error_of([&] {
+    models::PointFixed t(options("q: [0, 0, 0]", models::PointFixed::schema()));
+    (void)t.build(fx.stage());
+  });
+  CHECK(e.key() == "terms[0].options.q");
+  CHECK_THAT(e.message(), Contains("17 numbers") && Contains("got 3"));
   e = error_of([] {
     models::FrictionCone t(
         options("contact: left\nmu: 1\ntangent: [1, 0, 0]", models::FrictionCone::schema()));

@@ -218,10 +218,8 @@ ocp::TermOutput PointFixed::build(const ocp::Stage& stage) const {
     target = vec3(options_, "position");
   } else {
     const auto q = options_.get<std::vector<double>>("q");
-    if (static_cast<int>(q.size()) != robot.rbd().nq())
-      options_.fail("q", "has " + std::to_string(q.size()) +
-                             " numbers, the model has nq = " + std::to_string(robot.rbd().nq()));
-    // In the URDF's layout (with the quaternion) whatever the model's states are.
+    // In the URDF's layout (with the quaternion) whatever the model's states are; a wrong size or
+    // a quaternion the states cannot hold is reported at the option.
     Eigen::VectorXd qs;
     try {
       qs = robot.state_configuration(

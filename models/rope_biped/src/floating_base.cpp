@@ -222,7 +222,7 @@ VectorX FloatingBase::dynamics(const VectorX& x, const VectorX& u) const {
   const Vector3X vl(x[nq_], x[nq_ + 1], x[nq_ + 2]);
   const Vector3X omega(x[nq_ + 3], x[nq_ + 4], x[nq_ + 5]);
   // The joints' q follow the base's 7 (or, with orientation: mrp, 6) numbers.
-  const int shift = settings_.mrp ? 1 : 0;
+  const int shift = m.nq() - nq_;
   if (settings_.mrp) {
     // p' = R(rho(r)) v_lin, r' = [(1 - |s|^2) I + 2 [s]x + 2 s s'] omega with s = r / 4.
     const Eigen::Matrix<Expr, 4, 1> rho = quaternion_of_mrp(x[3], x[4], x[5]);

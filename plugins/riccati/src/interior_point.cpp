@@ -810,14 +810,9 @@ bool Method::direction() {
 
 double Method::fraction_to_boundary(const VectorXd& dx, const VectorXd& ds, double tau) const {
   double a = 1;
-  for (int j = 0; j < n_; ++j) {
-    if (has_l_[z(j)] && dx[j] < 0) a = std::min(a, -tau * (x_[j] - xl_[j]) / dx[j]);
-    if (has_u_[z(j)] && dx[j] > 0) a = std::min(a, tau * (xu_[j] - x_[j]) / dx[j]);
-  }
-  for (int j = 0; j < ms_; ++j) {
-    if (has_sl_[z(j)] && ds[j] < 0) a = std::min(a, -tau * (s_slk_[j] - sl_[j]) / ds[j]);
-    if (has_su_[z(j)] && ds[j] > 0) a = std::min(a, tau * (su_[j] - s_slk_[j]) / ds[j]);
-  }
+  for_each_bound_ahead(dx, ds, tau, [&a](double fraction, bool, int, double, double, double) {
+    a = std::min(a, fraction);
+  });
   return a;
 }
 
@@ -1383,18 +1378,11 @@ void Method::print_step_limit(double alpha_max) const {
     double value, bound, step;
   };
   std::vector<Limit> limits;
-  auto add = [&](bool row, int j, double value, double bound, double step, bool lower) {
-    if (lower ? step < 0 : step > 0)
-      limits.push_back({tau_ * (bound - value) / step, row, j, value, bound, step});
-  };
-  for (int j = 0; j < n_; ++j) {
-    if (has_l_[z(j)]) add(false, j, x_[j], xl_[j], dx_[j], true);
-    if (has_u_[z(j)]) add(false, j, x_[j], xu_[j], dx_[j], false);
-  }
-  for (int j = 0; j < ms_; ++j) {
-    if (has_sl_[z(j)]) add(true, j, s_slk_[j], sl_[j], ds_[j], true);
-    if (has_su_[z(j)]) add(true, j, s_slk_[j], su_[j], ds_[j], false);
-  }
+  for_each_bound_ahead(
+      dx_, ds_, tau_,
+      [&](double fraction, bool row, int j, double value, double bound, double step) {
+        limits.push_back({fraction, row, j, value, bound, step});
+      });
   const std::size_t shown = std::min<std::size_t>(3, limits.size());
   std::partial_sort(limits.begin(), limits.begin() + static_cast<std::ptrdiff_t>(shown),
                     limits.end(), [](const Limit& a, const Limit& b) { return a.alpha < b.alpha; });

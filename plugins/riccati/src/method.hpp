@@ -152,6 +152,24 @@ class Method {
   void print_header();
   void print_iteration(char mode);
   void print_step_limit(double alpha_max) const;
+  // f(fraction, is_slack, index, value, bound, step) for every bound the step (dx, ds) moves
+  // towards: a variable's (index j of x) or an inequality slack's (index j of s), with the
+  // fraction tau (bound - value) / step of the step that reaches tau of the way there.
+  template <class F>
+  void for_each_bound_ahead(const VectorXd& dx, const VectorXd& ds, double tau, F&& f) const {
+    for (int j = 0; j < n_; ++j) {
+      if (has_l_[z(j)] && dx[j] < 0)
+        f(tau * (xl_[j] - x_[j]) / dx[j], false, j, x_[j], xl_[j], dx[j]);
+      if (has_u_[z(j)] && dx[j] > 0)
+        f(tau * (xu_[j] - x_[j]) / dx[j], false, j, x_[j], xu_[j], dx[j]);
+    }
+    for (int j = 0; j < ms_; ++j) {
+      if (has_sl_[z(j)] && ds[j] < 0)
+        f(tau * (sl_[j] - s_slk_[j]) / ds[j], true, j, s_slk_[j], sl_[j], ds[j]);
+      if (has_su_[z(j)] && ds[j] > 0)
+        f(tau * (su_[j] - s_slk_[j]) / ds[j], true, j, s_slk_[j], su_[j], ds[j]);
+    }
+  }
   void say(const std::string& text) const;
   double current_rank_tol() const;
   nlp::Result finish(const std::string& status, bool success, bool acceptable);
