@@ -88,7 +88,8 @@ Command add_solve(CLI::App& app) {
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--threads", a->threads,
                   "Evaluate the NLP's functions and derivatives on N threads (the same results "
-                  "as on one; the solver's own linear algebra is not threaded)")
+                  "as on one). The solver's linear algebra has its own setting: the riccati "
+                  "solver's option threads; Ipopt's MUMPS runs on one")
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
   cmd->add_flag("--jit", a->jit,

@@ -29,6 +29,7 @@
 
 #include "belay/stageqp/dense.hpp"
 #include "belay/stageqp/riccati.hpp"
+#include "belay/stageqp/stage_threads.hpp"
 #include "cart_dt.hpp"
 #include "small_gemm.hpp"
 
@@ -157,6 +158,31 @@ double time_per_call(F&& f, double budget) {
   return el / reps;
 }
 
+double wall_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// Wall seconds per call (for loops that use several threads), the fastest of 5 rounds.
+template <class F>
+double wall_per_call(F&& f, double budget) {
+  f();
+  double best = 1e300;
+  for (int round = 0; round < 5; ++round) {
+    int reps = 0;
+    const double t0 = wall_seconds();
+    double el = 0;
+    do {
+      f();
+      ++reps;
+      el = wall_seconds() - t0;
+    } while (el < budget / 5 || reps < 3);
+    best = std::min(best, el / reps);
+  }
+  return best;
+}
+
 struct Row {
   std::string name;
   std::function<StageQp()> make;  // built only when run (the large shapes take memory)
@@ -178,6 +204,10 @@ void run(const Row& row, double budget) {
   // A product with the KKT matrix (a GMRES refinement step's other half).
   StageQp out(qp.all_dims(), qp.np());
   const double tp = time_per_call([&] { kkt_product(qp, s, out); }, budget);
+  // The same by the wall clock, on one thread and on two (StageThreads).
+  const double tp1 = wall_per_call([&] { kkt_product(qp, s, out); }, budget);
+  StageThreads two(2);
+  const double tp2 = wall_per_call([&] { kkt_product(qp, s, out, &two); }, budget);
   // The residual (refinement's test); the backward error's denominators for a solution, with
   // the matrix's |K| 1 known (GmresRefiner::refine computes them once per solve, |K| 1 once per
   // matrix), and the error of a residual against them (once per restart cycle).
@@ -222,9 +252,11 @@ void run(const Row& row, double budget) {
     dense = buf;
   }
   std::printf(
-      "| %s | %d | %d | %.4g | %.0f | %.4g | %.0f | %.4g | %.4g | %.4g | %.3g | %.1e | %s | %s |\n",
+      "| %s | %d | %d | %.4g | %.0f | %.4g | %.0f | %.4g | %.4g / %.4g | %.4g | %.4g | %.3g | %.1e "
+      "| %s | %s |\n",
       row.name.c_str(), qp.n_var(), qp.n_row(), tf * 1e3, ff / tf * 1e-6, ts * 1e3, fs / ts * 1e-6,
-      tp * 1e3, tr * 1e3, tsc * 1e3, te * 1e3, res, pushed.c_str(), dense.c_str());
+      tp * 1e3, tp1 * 1e3, tp2 * 1e3, tr * 1e3, tsc * 1e3, te * 1e3, res, pushed.c_str(),
+      dense.c_str());
 }
 
 std::vector<StageDims> uniform(int K, int nx, int nu, int ng, int ng_last) {
@@ -304,9 +336,9 @@ int main(int argc, char** argv) {
                   : "Eigen's");
   std::printf(
       "| shape | n | m | factor ms | factor Mflop/s | solve ms | solve Mflop/s | K s ms | "
-      "residual ms | backward error scale ms | backward error ms | rel. residual | "
-      "rel. residual, last rows pushed back | dense factor+solve ms |\n"
-      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+      "K s wall ms, 1 / 2 threads | residual ms | backward error scale ms | backward error ms | "
+      "rel. residual | rel. residual, last rows pushed back | dense factor+solve ms |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (Row& row : rows) {
     if (!only.empty() && row.name.rfind(only, 0) != 0) continue;
     row.dense = row.dense && dense;

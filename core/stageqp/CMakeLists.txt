@@ -8,6 +8,7 @@ belay_add_library(stageqp
     src/riccati.cpp
     src/small_gemm.cpp
     src/gmres.cpp
+    src/stage_threads.cpp
   PUBLIC_DEPS Eigen3::Eigen)
 # Eigen's alignment and allocator pinned (BELAY_EIGEN_DEFINITIONS, the top-level CMakeLists.txt):
 # the matrices of a StageQp are allocated by one library and freed by another, built for another
@@ -34,6 +35,7 @@ endif()
 
 # What both builds of the library (below) share: libxsmm, and the exported symbols.
 function(belay_stageqp_setup target)
+  target_link_libraries(${target} PRIVATE Threads::Threads)  # StageThreads
   if(BELAY_WITH_LIBXSMM AND LIBXSMM_INCLUDE_DIR AND LIBXSMM_GEN_LIBRARY)
     target_compile_definitions(${target} PRIVATE BELAY_HAVE_LIBXSMM)
     target_include_directories(${target} SYSTEM PRIVATE ${LIBXSMM_INCLUDE_DIR})

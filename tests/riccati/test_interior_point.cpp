@@ -670,3 +670,38 @@ TEST_CASE("riccati solver: print_step_limit names the bounds that cut each step"
   CHECK(all.find(" p[0] at ") != std::string::npos);
   CHECK(all.find(" (rope_pull_only, stage ") != std::string::npos);
 }
+
+TEST_CASE("riccati solver: threads give the one-thread iterates bit for bit",
+          "[riccati][threads]") {
+  // The KKT solve's stage loops (products with K, residuals, the QP's assembly, J dx) on two
+  // threads: every stage's arithmetic is the serial one's, so the whole solve is the same to the
+  // last bit: B1 (a border), B3 (a free T), the short jump (inequality rows, delta_c), and B1
+  // started in restoration (the relaxed shape). The option's range is checked.
+  struct Case {
+    const char* file;
+    nlp::OptionMap extra;
+  };
+  const std::vector<Case> cases = {
+      {"benchmarks/problems/cart_pole_n25.yaml", {}},
+      {"benchmarks/problems/brachistochrone.yaml", {}},
+      {"tests/cli/data/mini_jump_improved.yaml", {}},
+      {"benchmarks/problems/cart_pole_n25.yaml", {{"start_with_resto", std::string("yes")}}},
+  };
+  for (const Case& c : cases) {
+    INFO(c.file << (c.extra.empty() ? "" : ", start_with_resto"));
+    Loaded l = load(c.file);
+    const nlp::Result one = solve_riccati(l.nlp(), c.extra);
+    nlp::OptionMap two = c.extra;
+    two["threads"] = 2L;
+    const nlp::Result r = solve_riccati(l.nlp(), two);
+    CHECK(r.stats.status == one.stats.status);
+    CHECK(r.stats.iterations == one.stats.iterations);
+    CHECK(r.solution.x == one.solution.x);
+    CHECK(r.solution.lam_g == one.solution.lam_g);
+    CHECK(r.solution.lam_x == one.solution.lam_x);
+    CHECK(one.stats.success);
+  }
+  riccati::InteriorPoint s;
+  CHECK_THROWS_AS(s.set_option("threads", 0L), nlp::OptionError);
+  CHECK_THROWS_AS(s.set_option("threads", 65L), nlp::OptionError);
+}

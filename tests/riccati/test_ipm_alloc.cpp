@@ -100,3 +100,20 @@ TEST_CASE("riccati solver: iterations do not allocate", "[riccati][alloc]") {
     CHECK(later == 0);
   }
 }
+
+TEST_CASE("riccati solver: iterations on two threads do not allocate", "[riccati][alloc]") {
+  // The stage loops' hand-over to the worker and its chunks (the worker's scratch grows in the
+  // first iterations, as the caller's does).
+  for (const char* file :
+       {"benchmarks/problems/cart_pole_n25.yaml", "tests/cli/data/mini_jump_improved.yaml"}) {
+    nlp::Result r;
+    const std::vector<long> per =
+        allocations_per_iteration(file, r, {{"max_iter", 45L}, {"threads", 2L}});
+    INFO(file << ": " << r.stats.status << " in " << r.stats.iterations
+              << " iterations; allocations:" << listing(per));
+    CHECK(r.stats.iterations > 5);
+    long later = 0;
+    for (std::size_t i = 2; i < per.size(); ++i) later += per[i];
+    CHECK(later == 0);
+  }
+}

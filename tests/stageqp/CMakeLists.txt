@@ -7,6 +7,7 @@ belay_add_test(test_stageqp
     test_gmres.cpp
     test_backward_error.cpp
     test_build_target.cpp
+    test_stage_threads.cpp
   LIBS belay::stageqp)
 # Its own executable: it replaces global operator new and malloc with counting ones. Not in a
 # sanitizer build: AddressSanitizer owns operator new there too, and memory that its own new

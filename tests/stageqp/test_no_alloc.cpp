@@ -11,6 +11,7 @@
 
 #include "belay/stageqp/gmres.hpp"
 #include "belay/stageqp/riccati.hpp"
+#include "belay/stageqp/stage_threads.hpp"
 #include "random_qp.hpp"
 // Last: its malloc replacements must follow the system headers' declarations (mm_malloc.h).
 #include "../support/counting_alloc.hpp"
@@ -185,4 +186,39 @@ TEST_CASE("kkt_residual_backward and GmresRefiner with a backward tolerance do n
   CHECK(w > 1e-10);
   CHECK(o.initial_backward == Approx(w));
   CHECK(o.backward < o.initial_backward);
+}
+
+TEST_CASE("GmresRefiner and kkt_residual_backward on StageThreads do not allocate",
+          "[stageqp][alloc][threads]") {
+  // The loops hand chunks of stages to a worker: neither the hand-over nor the worker's stages
+  // allocate, once the worker's scratch has grown (the first calls).
+  StageQp qp = random_qp(uniform_dims(24, 4, 2, 1, 2), 1, 17);
+  StageQp near = qp;
+  near[5].H += 3.0 * Eigen::MatrixXd::Identity(near[5].H.rows(), near[5].H.cols());
+  RiccatiSolver solver(near);
+  REQUIRE(solver.factor(near).inertia == Inertia::correct);
+  StageThreads threads(2);
+  GmresRefiner gmres(qp, 3);
+  gmres.set_threads(&threads);
+  BackwardErrorWork work(qp);
+  StageQp out(qp.all_dims(), qp.np());
+  QpSolution s = make_solution(qp);
+  solver.solve(qp, s);
+  const QpSolution start = s;
+  for (int warm = 0; warm < 3; ++warm) {
+    QpSolution t = start;
+    gmres.refine(qp, solver, t, 1e-30, 7, 1e-15);
+    kkt_residual_backward(qp, t, out, work, false, &threads);
+  }
+  GmresRefiner::Outcome o;
+  const long n = count([&] {
+    for (int rep = 0; rep < 3; ++rep) {
+      s = start;
+      kkt_residual_backward(qp, s, out, work, rep > 0, &threads);
+      kkt_product(qp, s, out, &threads);
+      o = gmres.refine(qp, solver, s, 1e-30, 7, 1e-15, rep > 0);
+    }
+  });
+  CHECK(n == 0);
+  CHECK(o.solves >= 1);
 }

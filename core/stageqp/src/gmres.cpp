@@ -11,6 +11,11 @@
 
 namespace belay::stageqp {
 
+void GmresRefiner::set_threads(StageThreads* threads) {
+  threads_ = threads;
+  if (threads_) reserve_scratch(work_, threads_);
+}
+
 namespace {
 // A right-hand side's pieces in the flattened order, p's rows left out: h over x_k and u_k, b_k
 // and g_k per stage.
@@ -94,7 +99,7 @@ int GmresRefiner::cycle(const StageQp& qp, KktSolver& kkt, QpSolution& s, double
     kkt.solve(work_, z_sol_);
     ++solves;
     pack_solution(z_sol_, Z_.col(j));
-    kkt_product(qp, z_sol_, work_);
+    kkt_product(qp, z_sol_, work_, threads_);
     pack_rhs(work_, w_);
     // Modified Gram-Schmidt, twice: K's condition makes one pass lose orthogonality.
     H_.col(j).setZero();
@@ -156,9 +161,9 @@ GmresRefiner::Outcome GmresRefiner::refine(const StageQp& qp, KktSolver& kkt, Qp
   // (kkt_residual_backward: a stage's matrices are still in the cache for the second use).
   auto residual = [&](bool new_scale, bool same) {
     if (test && new_scale) {
-      out.backward = kkt_residual_backward(qp, s, work_, scale_, same);
+      out.backward = kkt_residual_backward(qp, s, work_, scale_, same, threads_);
     } else {
-      kkt_residual_rhs(qp, s, work_);
+      kkt_residual_rhs(qp, s, work_, threads_);
       if (test) out.backward = backward_error(work_, scale_);
     }
     return max_abs_rhs(work_);

@@ -1,5 +1,7 @@
 #include "belay/stageqp/stage_qp.hpp"
 
+#include "belay/stageqp/stage_threads.hpp"
+
 #include "shape.hpp"
 
 #include <algorithm>
@@ -114,11 +116,19 @@ double kkt_residual(const StageQp& qp, const QpSolution& s) {
 
 namespace {
 // A buffer of at least n entries, kept per thread (kkt_residual_rhs runs in every refinement
-// step and must not allocate there).
+// step and must not allocate there). A loop over the stages asks for the largest stage's size
+// (scratch_size) before its first stage: on several threads any thread may get any stage, and a
+// buffer that grew stage by stage would allocate whenever a thread first met a larger one.
 Eigen::VectorXd& scratch(Eigen::Index n) {
   thread_local Eigen::VectorXd buffer;
   if (buffer.size() < n) buffer.resize(n);
   return buffer;
+}
+Eigen::Index scratch_size(const StageQp& qp) {
+  Eigen::Index n = 0;
+  for (int k = 0; k < qp.n_stages(); ++k)
+    n = std::max<Eigen::Index>({n, qp.dims(k).ng, static_cast<Eigen::Index>(qp[k].b.size())});
+  return n;
 }
 }  // namespace
 
@@ -126,7 +136,7 @@ namespace {
 // Stage k's part of K s, plus qp's vectors if with_rhs (kkt_residual_rhs and kkt_product below);
 // its p rows are not yet summed: sum_p_rows() does that once every stage is done.
 void kkt_times_plus_stage(const StageQp& qp, const QpSolution& s, StageQp& out, bool with_rhs,
-                          int k) {
+                          int k, Eigen::VectorXd& t) {
   const int n = qp.n_stages();
   const int np = qp.np();
   const auto i = static_cast<std::size_t>(k);
@@ -147,7 +157,6 @@ void kkt_times_plus_stage(const StageQp& qp, const QpSolution& s, StageQp& out, 
   // in a buffer of this thread's that grows once, instead of a temporary per call.
   if (d.ng > 0) {
     o.h.noalias() += st.G.transpose() * s.nu[i];
-    Eigen::VectorXd& t = scratch(d.ng);
     o.g.noalias() = st.G.leftCols(d.nx) * s.x[i];
     t.head(d.ng).noalias() = st.G.middleCols(d.nx, d.nu) * s.u[i];
     o.g += t.head(d.ng);
@@ -159,7 +168,6 @@ void kkt_times_plus_stage(const StageQp& qp, const QpSolution& s, StageQp& out, 
     o.h.segment(d.nx, d.nu).noalias() += st.B.transpose() * s.lambda[i];
     if (np > 0) o.h.tail(np).noalias() += st.P.transpose() * s.lambda[i];
     const auto nb = static_cast<Eigen::Index>(o.b.size());
-    Eigen::VectorXd& t = scratch(nb);
     o.b.noalias() = st.A * s.x[i];
     t.head(nb).noalias() = st.B * s.u[i];
     o.b += t.head(nb);
@@ -180,8 +188,13 @@ void sum_p_rows(StageQp& out) {
     }
 }
 
-void kkt_times_plus(const StageQp& qp, const QpSolution& s, StageQp& out, bool with_rhs) {
-  for (int k = 0; k < qp.n_stages(); ++k) kkt_times_plus_stage(qp, s, out, with_rhs, k);
+void kkt_times_plus(const StageQp& qp, const QpSolution& s, StageQp& out, bool with_rhs,
+                    StageThreads* threads) {
+  const Eigen::Index need = scratch_size(qp);
+  for_stages(threads, qp, [&](int, int begin, int end) {
+    Eigen::VectorXd& t = scratch(need);
+    for (int k = begin; k < end; ++k) kkt_times_plus_stage(qp, s, out, with_rhs, k, t);
+  });
   sum_p_rows(out);
 }
 }  // namespace
@@ -308,16 +321,19 @@ void finish_scale(const StageQp& qp, const QpSolution& s, BackwardErrorWork& wor
 }
 
 // backward_error_scale without the check of s's shape (its callers have made it).
-void scale_for(const StageQp& qp, const QpSolution& s, BackwardErrorWork& work, bool same_matrix) {
-  for (int k = 0; k < qp.n_stages(); ++k) scale_stage(qp, s, work, same_matrix, k);
+void scale_for(const StageQp& qp, const QpSolution& s, BackwardErrorWork& work, bool same_matrix,
+               StageThreads* threads) {
+  for_stages(threads, qp, [&](int, int begin, int end) {
+    for (int k = begin; k < end; ++k) scale_stage(qp, s, work, same_matrix, k);
+  });
   finish_scale(qp, s, work, same_matrix);
 }
 }  // namespace
 
 void backward_error_scale(const StageQp& qp, const QpSolution& s, BackwardErrorWork& work,
-                          bool same_matrix) {
+                          bool same_matrix, StageThreads* threads) {
   detail::check_solution("backward_error_scale", qp, s);
-  scale_for(qp, s, work, same_matrix);
+  scale_for(qp, s, work, same_matrix, threads);
 }
 
 double backward_error(const StageQp& residual, const BackwardErrorWork& work) {
@@ -346,22 +362,26 @@ double backward_error(const StageQp& residual, const BackwardErrorWork& work) {
 }
 
 double kkt_residual_backward(const StageQp& qp, const QpSolution& s, StageQp& out,
-                             BackwardErrorWork& work, bool same_matrix) {
+                             BackwardErrorWork& work, bool same_matrix, StageThreads* threads) {
   detail::check_solution("kkt_residual_backward", qp, s);
   // Stage by stage, the residual and then the scale: the second pass over a stage's matrices
   // finds them in the cache (the bits are those of the two passes one after the other).
-  for (int k = 0; k < qp.n_stages(); ++k) {
-    kkt_times_plus_stage(qp, s, out, true, k);
-    scale_stage(qp, s, work, same_matrix, k);
-  }
+  const Eigen::Index need = scratch_size(qp);
+  for_stages(threads, qp, [&](int, int begin, int end) {
+    Eigen::VectorXd& t = scratch(need);
+    for (int k = begin; k < end; ++k) {
+      kkt_times_plus_stage(qp, s, out, true, k, t);
+      scale_stage(qp, s, work, same_matrix, k);
+    }
+  });
   sum_p_rows(out);
   finish_scale(qp, s, work, same_matrix);
   return backward_error(out, work);
 }
 
-void kkt_residual_rhs(const StageQp& qp, const QpSolution& s, StageQp& out) {
+void kkt_residual_rhs(const StageQp& qp, const QpSolution& s, StageQp& out, StageThreads* threads) {
   detail::check_solution("kkt_residual_rhs", qp, s);
-  kkt_times_plus(qp, s, out, true);
+  kkt_times_plus(qp, s, out, true, threads);
 }
 
 double max_abs_rhs(const StageQp& qp) {
@@ -379,9 +399,17 @@ double max_abs_rhs(const StageQp& qp) {
   return v;
 }
 
-void kkt_product(const StageQp& qp, const QpSolution& s, StageQp& out) {
+void reserve_scratch(const StageQp& shape, StageThreads* threads) {
+  const Eigen::Index need = scratch_size(shape);
+  if (threads)
+    threads->on_every_thread([need](int) { scratch(need); });
+  else
+    scratch(need);
+}
+
+void kkt_product(const StageQp& qp, const QpSolution& s, StageQp& out, StageThreads* threads) {
   detail::check_solution("kkt_product", qp, s);
-  kkt_times_plus(qp, s, out, false);
+  kkt_times_plus(qp, s, out, false, threads);
 }
 
 const char* build_target() {

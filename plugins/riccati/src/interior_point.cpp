@@ -109,6 +109,10 @@ void Method::classify() {
     }
   }
   map_ = std::make_unique<detail::StageMap>(s_, kind_, fixed_);
+  if (o_.threads > 1) {
+    threads_ = std::make_unique<stageqp::StageThreads>(o_.threads);
+    map_->set_threads(threads_.get());
+  }
   blocks_ = s_.make_blocks();
 }
 
@@ -551,7 +555,7 @@ double Method::solve_refined() {
   // then a correction can make things worse); a rejected one shows that this factorization's
   // inverse is too far from the system's for refinement to converge, so the other solves with
   // it skip the steps beyond min_refinement_steps.
-  stageqp::kkt_residual_rhs(*qp_, *sol_, rq);
+  stageqp::kkt_residual_rhs(*qp_, *sol_, rq, threads_.get());
   double res = stageqp::max_abs_rhs(rq);
   const int max_steps = sy.refinement_futile ? o_.min_refinement_steps : o_.max_refinement_steps;
   if (res > floor && max_steps < o_.max_refinement_steps) ++n_refine_skipped_;
@@ -564,7 +568,7 @@ double Method::solve_refined() {
     add(trial.lambda, corr.lambda);
     add(trial.nu, corr.nu);
     trial.p += corr.p;
-    stageqp::kkt_residual_rhs(*qp_, trial, rq);
+    stageqp::kkt_residual_rhs(*qp_, trial, rq, threads_.get());
     const double next = stageqp::max_abs_rhs(rq);
     if (!(next < 0.9 * res)) {
       sy.refinement_futile = true;
@@ -621,8 +625,11 @@ void Method::select_qp(Shape shape) {
     // Refinement's buffers too, so that no later iteration makes them.
     sy.rq = map_->make_qp(shape);
     sy.corr = sy.trial = sy.saved = sy.sol;
-    if (o_.refinement_gmres && o_.max_refinement_steps > 0)
+    if (o_.refinement_gmres && o_.max_refinement_steps > 0) {
       sy.gmres = stageqp::GmresRefiner(sy.qp, o_.max_refinement_steps);
+      sy.gmres.set_threads(threads_.get());
+    }
+    if (threads_) stageqp::reserve_scratch(sy.qp, threads_.get());  // (Ipopt's refinement too)
   }
   qp_ = &sy.qp;
   kkt_ = sy.kkt.get();

@@ -17,6 +17,7 @@
 #include "belay/riccati/solver.hpp"
 #include "belay/stageqp/gmres.hpp"
 #include "belay/stageqp/stage_qp.hpp"
+#include "belay/stageqp/stage_threads.hpp"
 #include "settings.hpp"
 #include "stage_map.hpp"
 
@@ -200,6 +201,7 @@ class Method {
   std::vector<bool> has_sl_, has_su_;
   double df_ = 1;
   VectorXd dg_;
+  std::unique_ptr<stageqp::StageThreads> threads_;  // threads > 1 (before map_: it uses them)
   std::unique_ptr<detail::StageMap> map_;
   std::vector<nlp::StageBlocks> blocks_;
 

@@ -218,6 +218,13 @@ const nlp::OptionTable& option_table() {
                              "Before each iteration's line, the bounds that limit its step "
                              "(fraction to the boundary) most: variable or row, stage, value, "
                              "bound and step"),
+          // belay's own: the recursion and its sweeps are sequential over the stages, but the
+          // products with K, the residuals and the QP's assembly are stage by stage independent
+          // (docs/riccati.md, "Threads").
+          OptionInfo::integer("threads", 1, 1, 64,
+                              "Threads for the KKT solve's stage-by-stage work (products with "
+                              "the KKT matrix, residuals, the stage QP's assembly); the same "
+                              "iterates for any number"),
           OptionInfo::integer(
               "print_level", 5, 0, 12,
               "0: silent; 5: one log line per iteration; 8: also every factorization; 9: also "
@@ -337,6 +344,7 @@ Settings read_settings(const nlp::OptionMap& o) {
   s.augmented_delta = real(o, "augmented_delta");
   s.print_level = integer(o, "print_level");
   s.print_step_limit = text(o, "print_step_limit") == "yes";
+  s.threads = integer(o, "threads");
   return s;
 }
 

@@ -54,6 +54,7 @@ struct Settings {
   double augmented_delta;
   int print_level;
   bool print_step_limit;
+  int threads;  // the KKT solve's stage loops (stageqp::StageThreads)
 };
 
 Settings read_settings(const nlp::OptionMap& options);

@@ -64,10 +64,11 @@ StageMap::StageMap(nlp::StageStructure& s, std::vector<RowKind> row_kind, std::v
     nc = std::max<Eigen::Index>(nc, static_cast<Eigen::Index>(in.rows.size()));
     ncol = std::max<Eigen::Index>(ncol, static_cast<Eigen::Index>(st.wvar.size()) + in.nx_next);
   }
-  vk_.resize(nv);
-  rows_.resize(nrow);
-  rows2_.resize(nrow);
-  jw_.resize(nc, ncol);
+  scratch_.resize(1);
+  scratch_[0].vk.resize(nv);
+  scratch_[0].rows.resize(nrow);
+  scratch_[0].rows2.resize(nrow);
+  scratch_[0].jw.resize(nc, ncol);
 }
 
 // The relaxed shape's extra controls r_k (one per dynamics row), and where a w column (the NLP's
@@ -99,118 +100,134 @@ static void copy_w_cols(const nlp::StageInfo& in, const Src& src, Dst&& dst) {
   if (in.np > 0) dst.rightCols(in.np) = src.middleCols(in.col_p(), in.np);
 }
 
+void StageMap::set_threads(stageqp::StageThreads* threads) {
+  threads_ = threads;
+  const std::size_t n = threads ? z(threads->size()) : 1;
+  if (scratch_.size() < n) scratch_.resize(n, scratch_[0]);
+}
+
 void StageMap::assemble_matrices(const std::vector<nlp::StageBlocks>& blocks, const Condensed& c,
                                  Shape shape, stageqp::StageQp& qp) const {
+  // The first assembly checks the Hessian's pattern and may throw: on the caller's thread.
+  stageqp::for_stages(checked_hessian_ ? threads_ : nullptr, qp, [&](int t, int begin, int end) {
+    for (std::size_t k = z(begin); k < z(end); ++k)
+      stage_matrices(k, blocks[k], c, shape, qp[static_cast<int>(k)], scratch_[z(t)]);
+  });
+  checked_hessian_ = true;
+}
+
+void StageMap::stage_matrices(std::size_t k, const nlp::StageBlocks& b, const Condensed& c,
+                              Shape shape, stageqp::QpStage& q, Scratch& sc) const {
   const bool soft = shape != Shape::hard;
-  for (std::size_t k = 0; k < stages_.size(); ++k) {
-    const Stage& st = stages_[k];
-    const nlp::StageInfo& in = st.info;
-    const nlp::StageBlocks& b = blocks[k];
-    stageqp::QpStage& q = qp[static_cast<int>(k)];
-    const int nw = static_cast<int>(st.wvar.size());
-    const int nxu = in.x.size + in.u.size;
-    const int nr = extra_controls(in, shape);
-    auto col = [&](int w) { return qp_col(in, shape, w); };
-    // The Lagrangian Hessian over w. Explicit dynamics put nothing on x_{k+1}; a cost term over
-    // x_{k+1} would couple two stages (checked at the first assembly: the pattern is fixed).
-    if (!checked_hessian_) {
-      if (in.nx_next > 0 && !b.hessian.middleCols(in.col_next(), in.nx_next).isZero(0))
-        throw std::invalid_argument("stage " + std::to_string(k) +
-                                    "'s Lagrangian Hessian involves x_{k+1}: the riccati solver "
-                                    "needs every cost term inside one stage");
-    }
-    if (in.np != np_ || nr > 0) q.H.setZero();  // a stage that does not see p; r's blocks
-    copy_w_cols(in, b.hessian.topRows(nxu), q.H.topRows(nxu));
-    if (in.np > 0) copy_w_cols(in, b.hessian.middleRows(in.col_p(), in.np), q.H.bottomRows(np_));
-    for (int w = 0; w < nw; ++w) {
-      const bool is_p = w >= nxu;
-      if (!is_p || k == 0) q.H(col(w), col(w)) += c.diag[z(st.wvar[z(w)])];
-    }
-    for (int i = 0; i < nr; ++i) {
-      const int row = in.dynamics_rows[z(i)];
-      q.H(nxu + i, nxu + i) = c.row_weight[z(row)] * c.row_scale[z(row)] * c.row_scale[z(row)];
-    }
-    // Condensed rows: (s_i J_i)' weight_i (s_i J_i) over w, as one rank-r update.
-    const int nc = static_cast<int>(st.ineq_pos.size() + (soft ? st.eq_pos.size() : 0));
-    if (nc > 0) {
-      auto jw = jw_.topLeftCorner(nc, nw + nr);  // (sized for the largest stage)
-      if (in.np != np_ || nr > 0) jw.setZero();
-      int r = 0;
-      auto add = [&](int pos) {
-        const int row = in.rows[z(pos)];
-        const double wgt = c.row_weight[z(row)] * c.row_scale[z(row)] * c.row_scale[z(row)];
-        copy_w_cols(in, b.g_jacobian.row(pos), jw.row(r));
-        jw.row(r) *= std::sqrt(wgt);
-        ++r;
-      };
-      for (int pos : st.ineq_pos) add(pos);
-      if (soft)
-        for (int pos : st.eq_pos) add(pos);
-      q.H.selfadjointView<Eigen::Lower>().rankUpdate(jw.transpose());
-    }
-    q.H.triangularView<Eigen::StrictlyUpper>() = q.H.transpose();
-    // Dynamics, unscaled: the x_k, u_k and p columns of F_k - x_{k+1}.
-    if (in.nx_next > 0) {
-      q.A = b.dynamics_jacobian.block(0, in.col_x(), in.nx_next, in.x.size);
-      q.B.leftCols(in.u.size) = b.dynamics_jacobian.block(0, in.col_u(), in.nx_next, in.u.size);
-      if (nr > 0) q.B.rightCols(nr).setIdentity();
-      if (np_ > 0) q.P = b.dynamics_jacobian.block(0, in.col_p(), in.nx_next, in.np);
-    }
-    // Hard rows: fixed variables, then (delta_c = 0) the equality rows, scaled.
-    q.G.setZero();
-    int row = 0;
-    for (int w : st.fixed_w) q.G(row++, col(w)) = 1;
-    if (!soft) {
-      for (int pos : st.eq_pos) {
-        copy_w_cols(in, b.g_jacobian.row(pos), q.G.row(row));
-        q.G.row(row) *= c.row_scale[z(in.rows[z(pos)])];
-        ++row;
-      }
+  const Stage& st = stages_[k];
+  const nlp::StageInfo& in = st.info;
+  const int nw = static_cast<int>(st.wvar.size());
+  const int nxu = in.x.size + in.u.size;
+  const int nr = extra_controls(in, shape);
+  auto col = [&](int w) { return qp_col(in, shape, w); };
+  // The Lagrangian Hessian over w. Explicit dynamics put nothing on x_{k+1}; a cost term over
+  // x_{k+1} would couple two stages (checked at the first assembly: the pattern is fixed).
+  if (!checked_hessian_) {
+    if (in.nx_next > 0 && !b.hessian.middleCols(in.col_next(), in.nx_next).isZero(0))
+      throw std::invalid_argument("stage " + std::to_string(k) +
+                                  "'s Lagrangian Hessian involves x_{k+1}: the riccati solver "
+                                  "needs every cost term inside one stage");
+  }
+  if (in.np != np_ || nr > 0) q.H.setZero();  // a stage that does not see p; r's blocks
+  copy_w_cols(in, b.hessian.topRows(nxu), q.H.topRows(nxu));
+  if (in.np > 0) copy_w_cols(in, b.hessian.middleRows(in.col_p(), in.np), q.H.bottomRows(np_));
+  for (int w = 0; w < nw; ++w) {
+    const bool is_p = w >= nxu;
+    if (!is_p || k == 0) q.H(col(w), col(w)) += c.diag[z(st.wvar[z(w)])];
+  }
+  for (int i = 0; i < nr; ++i) {
+    const int row = in.dynamics_rows[z(i)];
+    q.H(nxu + i, nxu + i) = c.row_weight[z(row)] * c.row_scale[z(row)] * c.row_scale[z(row)];
+  }
+  // Condensed rows: (s_i J_i)' weight_i (s_i J_i) over w, as one rank-r update.
+  const int nc = static_cast<int>(st.ineq_pos.size() + (soft ? st.eq_pos.size() : 0));
+  if (nc > 0) {
+    auto jw = sc.jw.topLeftCorner(nc, nw + nr);  // (sized for the largest stage)
+    if (in.np != np_ || nr > 0) jw.setZero();
+    int r = 0;
+    auto add = [&](int pos) {
+      const int row = in.rows[z(pos)];
+      const double wgt = c.row_weight[z(row)] * c.row_scale[z(row)] * c.row_scale[z(row)];
+      copy_w_cols(in, b.g_jacobian.row(pos), jw.row(r));
+      jw.row(r) *= std::sqrt(wgt);
+      ++r;
+    };
+    for (int pos : st.ineq_pos) add(pos);
+    if (soft)
+      for (int pos : st.eq_pos) add(pos);
+    q.H.selfadjointView<Eigen::Lower>().rankUpdate(jw.transpose());
+  }
+  q.H.triangularView<Eigen::StrictlyUpper>() = q.H.transpose();
+  // Dynamics, unscaled: the x_k, u_k and p columns of F_k - x_{k+1}.
+  if (in.nx_next > 0) {
+    q.A = b.dynamics_jacobian.block(0, in.col_x(), in.nx_next, in.x.size);
+    q.B.leftCols(in.u.size) = b.dynamics_jacobian.block(0, in.col_u(), in.nx_next, in.u.size);
+    if (nr > 0) q.B.rightCols(nr).setIdentity();
+    if (np_ > 0) q.P = b.dynamics_jacobian.block(0, in.col_p(), in.nx_next, in.np);
+  }
+  // Hard rows: fixed variables, then (delta_c = 0) the equality rows, scaled.
+  q.G.setZero();
+  int row = 0;
+  for (int w : st.fixed_w) q.G(row++, col(w)) = 1;
+  if (!soft) {
+    for (int pos : st.eq_pos) {
+      copy_w_cols(in, b.g_jacobian.row(pos), q.G.row(row));
+      q.G.row(row) *= c.row_scale[z(in.rows[z(pos)])];
+      ++row;
     }
   }
-  checked_hessian_ = true;
 }
 
 void StageMap::assemble_vectors(const std::vector<nlp::StageBlocks>& blocks,
                                 std::span<const double> grad, std::span<const double> row_shift,
                                 std::span<const double> row_scale, std::span<const double> rhs,
                                 Shape shape, stageqp::StageQp& qp) const {
+  stageqp::for_stages(threads_, qp, [&](int, int begin, int end) {
+    for (std::size_t k = z(begin); k < z(end); ++k)
+      stage_vectors(k, blocks[k], grad, row_shift, row_scale, rhs, shape, qp[static_cast<int>(k)]);
+  });
+}
+
+void StageMap::stage_vectors(std::size_t k, const nlp::StageBlocks& b, std::span<const double> grad,
+                             std::span<const double> row_shift, std::span<const double> row_scale,
+                             std::span<const double> rhs, Shape shape, stageqp::QpStage& q) const {
   const bool soft = shape != Shape::hard;
-  for (std::size_t k = 0; k < stages_.size(); ++k) {
-    const Stage& st = stages_[k];
-    const nlp::StageInfo& in = st.info;
-    const nlp::StageBlocks& b = blocks[k];
-    stageqp::QpStage& q = qp[static_cast<int>(k)];
-    const int nw = static_cast<int>(st.wvar.size());
-    const int nxu = in.x.size + in.u.size;
-    const int nr = extra_controls(in, shape);
-    auto col = [&](int w) { return qp_col(in, shape, w); };
-    for (int w = 0; w < nw; ++w) {
-      const bool is_p = w >= nxu;
-      q.h[col(w)] = (!is_p || k == 0) ? grad[z(st.wvar[z(w)])] : 0.0;
-    }
-    q.h.segment(nxu, nr).setZero();
-    auto shift = [&](int pos) {
-      const int r = in.rows[z(pos)];
-      const double t = row_shift[z(r)] * row_scale[z(r)];
-      if (t == 0) return;
-      for (int a = 0; a < in.nv(); ++a) {
-        const double v = b.g_jacobian(pos, a);
-        if (v != 0) q.h[col(st.vcol_to_w[z(a)])] += t * v;
-      }
-    };
-    for (int pos : st.ineq_pos) shift(pos);
-    if (soft)
-      for (int pos : st.eq_pos) shift(pos);
-    for (int i = 0; i < in.nx_next; ++i) {
-      const int r = in.dynamics_rows[z(i)];
-      q.b[i] = rhs[z(r)] / row_scale[z(r)];
-    }
-    int row = 0;
-    for (std::size_t f = 0; f < st.fixed_w.size(); ++f) q.g[row++] = 0;
-    if (!soft)
-      for (int pos : st.eq_pos) q.g[row++] = rhs[z(in.rows[z(pos)])];
+  const Stage& st = stages_[k];
+  const nlp::StageInfo& in = st.info;
+  const int nw = static_cast<int>(st.wvar.size());
+  const int nxu = in.x.size + in.u.size;
+  const int nr = extra_controls(in, shape);
+  auto col = [&](int w) { return qp_col(in, shape, w); };
+  for (int w = 0; w < nw; ++w) {
+    const bool is_p = w >= nxu;
+    q.h[col(w)] = (!is_p || k == 0) ? grad[z(st.wvar[z(w)])] : 0.0;
   }
+  q.h.segment(nxu, nr).setZero();
+  auto shift = [&](int pos) {
+    const int r = in.rows[z(pos)];
+    const double t = row_shift[z(r)] * row_scale[z(r)];
+    if (t == 0) return;
+    for (int a = 0; a < in.nv(); ++a) {
+      const double v = b.g_jacobian(pos, a);
+      if (v != 0) q.h[col(st.vcol_to_w[z(a)])] += t * v;
+    }
+  };
+  for (int pos : st.ineq_pos) shift(pos);
+  if (soft)
+    for (int pos : st.eq_pos) shift(pos);
+  for (int i = 0; i < in.nx_next; ++i) {
+    const int r = in.dynamics_rows[z(i)];
+    q.b[i] = rhs[z(r)] / row_scale[z(r)];
+  }
+  int row = 0;
+  for (std::size_t f = 0; f < st.fixed_w.size(); ++f) q.g[row++] = 0;
+  if (!soft)
+    for (int pos : st.eq_pos) q.g[row++] = rhs[z(in.rows[z(pos)])];
 }
 
 void StageMap::extract(const stageqp::QpSolution& s, std::span<const double> row_scale, Shape shape,
@@ -237,25 +254,32 @@ void StageMap::extract(const stageqp::QpSolution& s, std::span<const double> row
 
 void StageMap::jacobian_times(const std::vector<nlp::StageBlocks>& blocks,
                               std::span<const double> v, std::span<double> out) const {
+  stageqp::for_items(threads_, n_stages(), [&](int t, int begin, int end) {
+    for (std::size_t k = z(begin); k < z(end); ++k)
+      stage_jacobian_times(k, blocks[k], v, out, scratch_[z(t)]);
+  });
+}
+
+void StageMap::stage_jacobian_times(std::size_t k, const nlp::StageBlocks& b,
+                                    std::span<const double> v, std::span<double> out,
+                                    Scratch& sc) const {
   const nlp::Range par = s_.parameters();
-  for (std::size_t k = 0; k < stages_.size(); ++k) {
-    const nlp::StageInfo& in = stages_[k].info;
-    auto vk = vk_.head(in.nv());
-    for (int j = 0; j < in.x.size; ++j) vk[in.col_x() + j] = v[z(in.x.offset + j)];
-    for (int j = 0; j < in.u.size; ++j) vk[in.col_u() + j] = v[z(in.u.offset + j)];
-    if (in.nx_next > 0) {
-      const nlp::StageInfo& nx = stages_[k + 1].info;
-      for (int j = 0; j < in.nx_next; ++j) vk[in.col_next() + j] = v[z(nx.x.offset + j)];
-    }
-    for (int j = 0; j < in.np; ++j) vk[in.col_p() + j] = v[z(par.offset + j)];
-    auto d = rows_.head(in.nx_next);
-    d.noalias() = blocks[k].dynamics_jacobian * vk;
-    for (int i = 0; i < in.nx_next; ++i) out[z(in.dynamics_rows[z(i)])] = d[i];
-    auto g = rows_.head(static_cast<Eigen::Index>(in.rows.size()));
-    g.noalias() = blocks[k].g_jacobian * vk;
-    for (std::size_t i = 0; i < in.rows.size(); ++i)
-      out[z(in.rows[i])] = g[static_cast<Eigen::Index>(i)];
+  const nlp::StageInfo& in = stages_[k].info;
+  auto vk = sc.vk.head(in.nv());
+  for (int j = 0; j < in.x.size; ++j) vk[in.col_x() + j] = v[z(in.x.offset + j)];
+  for (int j = 0; j < in.u.size; ++j) vk[in.col_u() + j] = v[z(in.u.offset + j)];
+  if (in.nx_next > 0) {
+    const nlp::StageInfo& nx = stages_[k + 1].info;
+    for (int j = 0; j < in.nx_next; ++j) vk[in.col_next() + j] = v[z(nx.x.offset + j)];
   }
+  for (int j = 0; j < in.np; ++j) vk[in.col_p() + j] = v[z(par.offset + j)];
+  auto d = sc.rows.head(in.nx_next);
+  d.noalias() = b.dynamics_jacobian * vk;
+  for (int i = 0; i < in.nx_next; ++i) out[z(in.dynamics_rows[z(i)])] = d[i];
+  auto g = sc.rows.head(static_cast<Eigen::Index>(in.rows.size()));
+  g.noalias() = b.g_jacobian * vk;
+  for (std::size_t i = 0; i < in.rows.size(); ++i)
+    out[z(in.rows[i])] = g[static_cast<Eigen::Index>(i)];
 }
 
 void StageMap::jacobian_transpose_times(const std::vector<nlp::StageBlocks>& blocks,
@@ -264,14 +288,15 @@ void StageMap::jacobian_transpose_times(const std::vector<nlp::StageBlocks>& blo
   const nlp::Range par = s_.parameters();
   for (std::size_t k = 0; k < stages_.size(); ++k) {
     const nlp::StageInfo& in = stages_[k].info;
-    auto yd = rows_.head(in.nx_next);
+    Scratch& sc = scratch_[0];
+    auto yd = sc.rows.head(in.nx_next);
     for (int i = 0; i < in.nx_next; ++i) yd[i] = y[z(in.dynamics_rows[z(i)])];
-    auto yg = rows2_.head(static_cast<Eigen::Index>(in.rows.size()));
+    auto yg = sc.rows2.head(static_cast<Eigen::Index>(in.rows.size()));
     for (std::size_t i = 0; i < in.rows.size(); ++i)
       yg[static_cast<Eigen::Index>(i)] = y[z(in.rows[i])];
     // What Eigen makes of t = Jd' yd + Jg' yg (the first product, then the second added by the
     // same kernel), into a buffer.
-    auto t = vk_.head(in.nv());
+    auto t = sc.vk.head(in.nv());
     t.noalias() = blocks[k].dynamics_jacobian.transpose() * yd;
     t.noalias() += blocks[k].g_jacobian.transpose() * yg;
     for (int j = 0; j < in.x.size; ++j) out[z(in.x.offset + j)] += t[in.col_x() + j];

@@ -21,6 +21,7 @@
 
 #include "belay/nlp/stage_structure.hpp"
 #include "belay/stageqp/stage_qp.hpp"
+#include "belay/stageqp/stage_threads.hpp"
 
 namespace belay::riccati::detail {
 
@@ -39,6 +40,9 @@ class StageMap {
 
   int n_stages() const { return static_cast<int>(stages_.size()); }
   stageqp::StageQp make_qp(Shape shape) const;
+  // assemble_matrices, assemble_vectors and jacobian_times spread their stages over `threads`
+  // (null: serial; the same bits either way). Not owned. Sizes a scratch per thread.
+  void set_threads(stageqp::StageThreads* threads);
 
   // What the method adds to the Lagrangian Hessian and gradient (global, scaled).
   struct Condensed {
@@ -81,10 +85,23 @@ class StageMap {
   std::vector<Stage> stages_;
   int n_ = 0, m_ = 0, np_ = 0;
   mutable bool checked_hessian_ = false;  // the Hessian's x_{k+1} columns checked once
-  mutable Eigen::MatrixXd jw_;            // condensed rows of one stage (scratch)
-  // Scratch of jacobian_times and its transpose, sized in the constructor for the largest stage
-  // (a product runs several times per iteration and must not allocate).
-  mutable Eigen::VectorXd vk_, rows_, rows2_;
+  // Scratch per thread, sized for the largest stage (products run several times per iteration
+  // and must not allocate): condensed rows of one stage; jacobian_times' and its transpose's.
+  struct Scratch {
+    Eigen::MatrixXd jw;
+    Eigen::VectorXd vk, rows, rows2;
+  };
+  mutable std::vector<Scratch> scratch_;
+  stageqp::StageThreads* threads_ = nullptr;
+  // One stage's part of assemble_matrices, assemble_vectors and jacobian_times (the loops over
+  // the stages may run on several threads; sc is the running thread's scratch).
+  void stage_matrices(std::size_t k, const nlp::StageBlocks& b, const Condensed& c, Shape shape,
+                      stageqp::QpStage& q, Scratch& sc) const;
+  void stage_vectors(std::size_t k, const nlp::StageBlocks& b, std::span<const double> grad,
+                     std::span<const double> row_shift, std::span<const double> row_scale,
+                     std::span<const double> rhs, Shape shape, stageqp::QpStage& q) const;
+  void stage_jacobian_times(std::size_t k, const nlp::StageBlocks& b, std::span<const double> v,
+                            std::span<double> out, Scratch& sc) const;
 };
 
 }  // namespace belay::riccati::detail

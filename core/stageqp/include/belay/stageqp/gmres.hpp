@@ -56,6 +56,10 @@ class GmresRefiner {
                  double backward_tol = 0, bool same_matrix = false);
 
   int restart() const { return restart_; }
+  // The products with K and the residuals over these threads' stages (null: serial; the same
+  // bits either way), their buffers sized on every thread now (reserve_scratch). Not owned; must
+  // outlive the refiner's use of them.
+  void set_threads(StageThreads* threads);
 
  private:
   void pack_rhs(const StageQp& from, Eigen::Ref<Eigen::VectorXd> to) const;
@@ -68,6 +72,7 @@ class GmresRefiner {
             int budget);
 
   int restart_ = 0;
+  StageThreads* threads_ = nullptr;
   Eigen::Index n_ = 0;
   StageQp work_;               // right-hand sides for the preconditioner and products with K
   BackwardErrorWork scale_;    // the backward error's denominators

@@ -123,13 +123,24 @@ class KktSolver {
   virtual void solve(const StageQp& qp, QpSolution& out) = 0;
 };
 
+class StageThreads;  // stage_threads.hpp
+
 // The largest absolute KKT residual of `s` for `qp`: stationarity, dynamics and hard rows.
 double kkt_residual(const StageQp& qp, const QpSolution& s);
 // The same residual as a right-hand side: out's h, b and g (out has qp's shape) are set so that
 // solving `out` with qp's factorization gives the correction that iterative refinement adds to s.
-void kkt_residual_rhs(const StageQp& qp, const QpSolution& s, StageQp& out);
+// With `threads`, the stages are spread over them (the same bits; stage_threads.hpp), here and in
+// kkt_product, backward_error_scale and kkt_residual_backward.
+void kkt_residual_rhs(const StageQp& qp, const QpSolution& s, StageQp& out,
+                      StageThreads* threads = nullptr);
 // K s alone (qp's h, b and g left out), in out's h, b and g laid out as kkt_residual_rhs's.
-void kkt_product(const StageQp& qp, const QpSolution& s, StageQp& out);
+void kkt_product(const StageQp& qp, const QpSolution& s, StageQp& out,
+                 StageThreads* threads = nullptr);
+// These products keep a buffer per thread, grown on a thread's first product of a larger shape.
+// reserve_scratch() grows it for `shape` on every one of `threads` (or the caller's, if null), so
+// that no later product allocates, whichever thread gets which stages (GmresRefiner::set_threads
+// calls it).
+void reserve_scratch(const StageQp& shape, StageThreads* threads);
 // The largest absolute entry of qp's h, b and g (NaN if one is NaN): kkt_residual's measure of a
 // residual from kkt_residual_rhs.
 double max_abs_rhs(const StageQp& qp);
@@ -158,10 +169,11 @@ struct BackwardErrorWork {
   Eigen::VectorXd p_rhs;
 };
 void backward_error_scale(const StageQp& qp, const QpSolution& s, BackwardErrorWork& work,
-                          bool same_matrix = false);
+                          bool same_matrix = false, StageThreads* threads = nullptr);
 double backward_error(const StageQp& residual, const BackwardErrorWork& work);
 double kkt_residual_backward(const StageQp& qp, const QpSolution& s, StageQp& out,
-                             BackwardErrorWork& work, bool same_matrix = false);
+                             BackwardErrorWork& work, bool same_matrix = false,
+                             StageThreads* threads = nullptr);
 
 // Which build of this library the program runs: "portable", "x86-64-v3" (the build that the
 // dynamic loader takes from glibc-hwcaps/x86-64-v3/ on a CPU with AVX2 and FMA,
