@@ -136,50 +136,43 @@ double solve_flops(const StageQp& qp, const RiccatiSolver& r) {
   return (b > 0 ? 2 : 1) * sweep_flops(qp, r) + 2 * b * b + 4 * b * nw;
 }
 
-// This thread's CPU seconds: on a shared machine, wall time counts the other processes' turns.
-double cpu_seconds() {
+// Seconds on `clock`: CLOCK_THREAD_CPUTIME_ID counts this thread's CPU time only (on a shared
+// machine, wall time counts the other processes' turns); CLOCK_MONOTONIC is the wall clock, for
+// loops that run on several threads.
+double seconds(clockid_t clock) {
   timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  clock_gettime(clock, &t);
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
-// CPU seconds per call of f, over repeats filling about `budget` seconds (at least 3 calls).
+// Seconds per call of f on `clock`, over repeats filling about `budget` seconds (at least 3).
 template <class F>
-double time_per_call(F&& f, double budget) {
-  f();  // warm up
+double per_call(F&& f, double budget, clockid_t clock) {
   int reps = 0;
-  const double t0 = cpu_seconds();
+  const double t0 = seconds(clock);
   double el = 0;
   do {
     f();
     ++reps;
-    el = cpu_seconds() - t0;
+    el = seconds(clock) - t0;
   } while (el < budget || reps < 3);
   return el / reps;
 }
 
-double wall_seconds() {
-  timespec t{};
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+// CPU seconds per call (after one call to warm up).
+template <class F>
+double time_per_call(F&& f, double budget) {
+  f();
+  return per_call(f, budget, CLOCK_THREAD_CPUTIME_ID);
 }
 
-// Wall seconds per call (for loops that use several threads), the fastest of 5 rounds.
+// Wall seconds per call, the fastest of 5 rounds.
 template <class F>
 double wall_per_call(F&& f, double budget) {
   f();
   double best = 1e300;
-  for (int round = 0; round < 5; ++round) {
-    int reps = 0;
-    const double t0 = wall_seconds();
-    double el = 0;
-    do {
-      f();
-      ++reps;
-      el = wall_seconds() - t0;
-    } while (el < budget / 5 || reps < 3);
-    best = std::min(best, el / reps);
-  }
+  for (int round = 0; round < 5; ++round)
+    best = std::min(best, per_call(f, budget / 5, CLOCK_MONOTONIC));
   return best;
 }
 

@@ -100,6 +100,12 @@ static void copy_w_cols(const nlp::StageInfo& in, const Src& src, Dst&& dst) {
   if (in.np > 0) dst.rightCols(in.np) = src.middleCols(in.col_p(), in.np);
 }
 
+StageMap::Layout StageMap::layout(std::size_t k, Shape shape) const {
+  const Stage& st = stages_[k];
+  return {st, static_cast<int>(st.wvar.size()), st.info.x.size + st.info.u.size,
+          extra_controls(st.info, shape)};
+}
+
 void StageMap::set_threads(stageqp::StageThreads* threads) {
   threads_ = threads;
   const std::size_t n = threads ? z(threads->size()) : 1;
@@ -119,11 +125,10 @@ void StageMap::assemble_matrices(const std::vector<nlp::StageBlocks>& blocks, co
 void StageMap::stage_matrices(std::size_t k, const nlp::StageBlocks& b, const Condensed& c,
                               Shape shape, stageqp::QpStage& q, Scratch& sc) const {
   const bool soft = shape != Shape::hard;
-  const Stage& st = stages_[k];
+  const Layout l = layout(k, shape);
+  const Stage& st = l.st;
   const nlp::StageInfo& in = st.info;
-  const int nw = static_cast<int>(st.wvar.size());
-  const int nxu = in.x.size + in.u.size;
-  const int nr = extra_controls(in, shape);
+  const int nw = l.nw, nxu = l.nxu, nr = l.nr;
   auto col = [&](int w) { return qp_col(in, shape, w); };
   // The Lagrangian Hessian over w. Explicit dynamics put nothing on x_{k+1}; a cost term over
   // x_{k+1} would couple two stages (checked at the first assembly: the pattern is fixed).
@@ -197,11 +202,10 @@ void StageMap::stage_vectors(std::size_t k, const nlp::StageBlocks& b, std::span
                              std::span<const double> row_shift, std::span<const double> row_scale,
                              std::span<const double> rhs, Shape shape, stageqp::QpStage& q) const {
   const bool soft = shape != Shape::hard;
-  const Stage& st = stages_[k];
+  const Layout l = layout(k, shape);
+  const Stage& st = l.st;
   const nlp::StageInfo& in = st.info;
-  const int nw = static_cast<int>(st.wvar.size());
-  const int nxu = in.x.size + in.u.size;
-  const int nr = extra_controls(in, shape);
+  const int nw = l.nw, nxu = l.nxu, nr = l.nr;
   auto col = [&](int w) { return qp_col(in, shape, w); };
   for (int w = 0; w < nw; ++w) {
     const bool is_p = w >= nxu;

@@ -93,6 +93,13 @@ class StageMap {
   };
   mutable std::vector<Scratch> scratch_;
   stageqp::StageThreads* threads_ = nullptr;
+  // Stage k's sizes in a QP of `shape`: its w columns (x, u, p), x and u alone, and the relaxed
+  // shape's extra controls.
+  struct Layout {
+    const Stage& st;
+    int nw, nxu, nr;
+  };
+  Layout layout(std::size_t k, Shape shape) const;
   // One stage's part of assemble_matrices, assemble_vectors and jacobian_times (the loops over
   // the stages may run on several threads; sc is the running thread's scratch).
   void stage_matrices(std::size_t k, const nlp::StageBlocks& b, const Condensed& c, Shape shape,
