@@ -7,8 +7,10 @@
 // What must hold (riccati.hpp and stage_qp.hpp): a shape StageQp refuses is refused with
 // std::invalid_argument; factor() returns a FactorInfo for any data; solve() after a factor() that
 // was not `correct` throws std::logic_error; after a `correct` one it fills a solution with the
-// same bits when called again, finite when every entry is of moderate size (|v| <= 7, or 0).
-// Anything else (a crash, a sanitizer report, another exception) is a finding.
+// same bits when called again, finite when every entry is of moderate size (|v| <= 7, or 0); the
+// KKT residual and its backward error of that solution have the same bits on two threads
+// (StageThreads) as on one. Anything else (a crash, a sanitizer report, another exception) is a
+// finding.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -19,6 +21,7 @@
 
 #include "belay/stageqp/dense.hpp"
 #include "belay/stageqp/riccati.hpp"
+#include "belay/stageqp/stage_threads.hpp"
 
 namespace {
 
@@ -58,6 +61,33 @@ bool solution_finite(const QpSolution& s) {
   return ok(s.x) && ok(s.u) && ok(s.lambda) && ok(s.nu) && s.p.allFinite();
 }
 
+bool same_bits(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  return a.size() == b.size() &&
+         (a.size() == 0 || std::memcmp(a.data(), b.data(),
+                                       sizeof(double) * static_cast<std::size_t>(a.size())) == 0);
+}
+bool same_bits(const StageQp& a, const StageQp& b) {
+  for (int k = 0; k < a.n_stages(); ++k)
+    if (!same_bits(a[k].h, b[k].h) || !same_bits(a[k].b, b[k].b) || !same_bits(a[k].g, b[k].g))
+      return false;
+  return true;
+}
+
+// The residual of s and its backward error, serially and on two threads: the same bits.
+void check_threads(const StageQp& qp, const QpSolution& s) {
+  static StageThreads threads(2);
+  StageQp one(qp.all_dims(), qp.np()), two(qp.all_dims(), qp.np());
+  kkt_residual_rhs(qp, s, one);
+  kkt_residual_rhs(qp, s, two, &threads);
+  if (!same_bits(one, two)) std::abort();
+  BackwardErrorWork w1(qp), w2(qp);
+  const double e1 = kkt_residual_backward(qp, s, one, w1);
+  const double e2 = kkt_residual_backward(qp, s, two, w2, false, &threads);
+  if (std::memcmp(&e1, &e2, sizeof e1) != 0 || !same_bits(one, two) ||
+      !same_bits(w1.scale, w2.scale))
+    std::abort();
+}
+
 bool same_bits(const QpSolution& a, const QpSolution& b) {
   auto eq = [](const std::vector<Eigen::VectorXd>& x, const std::vector<Eigen::VectorXd>& y) {
     for (std::size_t k = 0; k < x.size(); ++k)
@@ -90,6 +120,7 @@ void exercise(KktSolver& solver, const StageQp& qp, bool moderate, bool hint) {
   solver.solve(qp, again);
   if (!same_bits(s, again)) std::abort();
   if (moderate && !solution_finite(s)) std::abort();
+  check_threads(qp, s);
 }
 
 }  // namespace
