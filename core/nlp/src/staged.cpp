@@ -471,6 +471,10 @@ double StagedProblem::parallel_threshold() {
   return parallel_threshold_seconds;
 }
 
+namespace {
+constexpr int chunks_per_thread = 4;
+}  // namespace
+
 void StagedProblem::parallel(Job job, int n, detail::FnRef<int, int, int> f) {
   static_assert(static_cast<int>(Job::count) <= detail::Workers::max_jobs);
   const int t_n = n_threads();
@@ -487,7 +491,16 @@ void StagedProblem::parallel(Job job, int n, detail::FnRef<int, int, int> f) {
         j, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), threshold);
     return;
   }
-  workers_->run([&](int t) { f(t, n * t / t_n, n * (t + 1) / t_n); });
+  // Chunks taken in turn: the instances (and stages) differ in cost, and a split by count left
+  // the jump's worker a third of the work where it should have half. Each instance's arithmetic
+  // is the same on any thread, and each caller keeps its sums in instance order.
+  const int chunks = chunks_per_thread * t_n;
+  std::atomic<int> next{0};
+  workers_->run([&](int t) {
+    for (int c; (c = next.fetch_add(1, std::memory_order_relaxed)) < chunks;)
+      f(t, static_cast<int>(static_cast<long>(n) * c / chunks),
+        static_cast<int>(static_cast<long>(n) * (c + 1) / chunks));
+  });
 }
 
 const double* StagedProblem::eval_instance(const Instance& in, Part part, std::span<const double> x,

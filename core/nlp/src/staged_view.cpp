@@ -191,8 +191,8 @@ void StagedView::check_sizes(const std::vector<StageBlocks>& blocks) const {
                                 " stages (use make_blocks())");
 }
 
-// The stages split into contiguous ranges, one per thread: an instance writes only into its own
-// stage's blocks, and each stage's sums keep the serial order of placed_.
+// The stages split into contiguous chunks, taken by the threads in turn: an instance writes only
+// into its own stage's blocks, and each stage's sums keep the serial order of placed_.
 bool StagedView::eval_values(std::span<const double> x, std::vector<StageBlocks>& blocks) {
   p_->check_finalized("stage_structure()->eval_values");
   check_sizes(blocks);

@@ -20,7 +20,8 @@
 // block may allocate inside its own evaluation.)
 //
 // Threads. set_threads(n) spreads eval_f, eval_g, eval_jac_g and the stage view's evaluations
-// over n threads (instances, or stages, in contiguous ranges; each thread with its own scratch).
+// over n threads (instances, or stages, in contiguous chunks, 4 per thread, that the threads take
+// in turn: the instances differ in cost; each thread with its own scratch).
 // The results are bitwise the serial ones: every sum keeps its serial order (the cost is summed
 // over instances after they are evaluated). The gradient and the global Hessian, whose entries
 // several instances share, stay serial. Functions allow concurrent evaluation (sym/function.hpp).
@@ -210,7 +211,8 @@ class StagedProblem : public Problem {
   const double* eval_instance(const Instance& in, Part part, std::span<const double> x, Scratch& sc,
                               double* dst = nullptr, double sigma = 0,
                               const double* lambda = nullptr) const;
-  // Runs f(t, begin, end) over n_threads() contiguous ranges of [0, n) (serially if 1 thread).
+  // Runs f(t, begin, end) over contiguous chunks of [0, n), each once, t the thread that runs it
+  // (a thread may run several; serially if 1 thread).
   // Each kind of call (job) runs serially, timed, until it once takes parallel_threshold() or
   // longer. Results do not depend on the choice (each range writes its own entries).
   enum class Job { f, g, jac_g, stage_values, stage_jacobians, stage_hessians, count };
