@@ -91,13 +91,11 @@ void check_threads(const StageQp& qp, const QpSolution& s) {
 bool same_bits(const QpSolution& a, const QpSolution& b) {
   auto eq = [](const std::vector<Eigen::VectorXd>& x, const std::vector<Eigen::VectorXd>& y) {
     for (std::size_t k = 0; k < x.size(); ++k)
-      for (Eigen::Index i = 0; i < x[k].size(); ++i)
-        if (std::memcmp(&x[k][i], &y[k][i], sizeof(double)) != 0) return false;
+      if (!same_bits(x[k], y[k])) return false;
     return true;
   };
-  for (Eigen::Index i = 0; i < a.p.size(); ++i)
-    if (std::memcmp(&a.p[i], &b.p[i], sizeof(double)) != 0) return false;
-  return eq(a.x, b.x) && eq(a.u, b.u) && eq(a.lambda, b.lambda) && eq(a.nu, b.nu);
+  return same_bits(a.p, b.p) && eq(a.x, b.x) && eq(a.u, b.u) && eq(a.lambda, b.lambda) &&
+         eq(a.nu, b.nu);
 }
 
 // One solver through the contract.

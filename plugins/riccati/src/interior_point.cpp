@@ -627,9 +627,10 @@ void Method::select_qp(Shape shape) {
     sy.corr = sy.trial = sy.saved = sy.sol;
     if (o_.refinement_gmres && o_.max_refinement_steps > 0) {
       sy.gmres = stageqp::GmresRefiner(sy.qp, o_.max_refinement_steps);
-      sy.gmres.set_threads(threads_.get());
+      sy.gmres.set_threads(threads_.get());  // (sizes the threads' product buffers)
+    } else if (threads_) {
+      stageqp::reserve_scratch(sy.qp, threads_.get());  // Ipopt's refinement's residuals
     }
-    if (threads_) stageqp::reserve_scratch(sy.qp, threads_.get());  // (Ipopt's refinement too)
   }
   qp_ = &sy.qp;
   kkt_ = sy.kkt.get();
